@@ -1,0 +1,9 @@
+add_executable(ricochet
+  ricochet/main.cpp
+  ricochet/cmd_init.cpp
+  ricochet/cmd_run.cpp
+  ricochet/cmd_info.cpp
+  ricochet/cmd_plugins.cpp
+  ricochet/generate.cpp)
+target_link_libraries(ricochet PRIVATE ricochet_plugins ricochet_core Boost::program_options)
+target_include_directories(ricochet PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ricochet)

@@ -1,0 +1,68 @@
+// ricochet info: what a state file holds, in words.
+#include "commands.hpp"
+#include "options.hpp"
+
+#include "ricochet/state_file.hpp"
+#include "ricochet/text_util.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace ricochet::cli {
+
+namespace {
+std::string describePlugin(const Plugin& plugin) {
+    ptree element;
+    ConfigWriter writer(element);
+    plugin.save(writer);
+    std::string out = plugin.type();
+    std::vector<std::string> params;
+    if (auto attrs = element.get_child_optional("<xmlattr>"))
+        for (const auto& [name, value] : *attrs) params.push_back(name + "=" + value.data());
+    if (!params.empty()) out += " (" + join(params, ", ") + ")";
+    return out;
+}
+}  // namespace
+
+int info(const std::vector<std::string>& args) {
+    po::options_description options("options");
+    options.add_options()("help,h", "show this help")("input", po::value<std::string>()->required(), "state file (positional)");
+    po::positional_options_description positional;
+    positional.add("input", 1);
+    po::variables_map vm;
+    if (auto status = parseOptions("info", "STATE", options, positional, args, vm)) return *status;
+    const std::string path = vm["input"].as<std::string>();
+    auto sys = loadState(path);
+
+    const Vec3 L = sys->boundary->length();
+    double packing = 0;
+    for (const auto& p : sys->particles) packing += M_PI / 6 * std::pow(sys->species[p.species].diameter, 3);
+    packing /= sys->volume();
+    const Mat3 K = sys->kineticTensor(sys->now);
+    std::printf("%s: Ricochet state, format version %d\n", path.c_str(), kFormatVersion);
+    std::printf("  particles      %zu in a %s x %s x %s box (volume %s)\n", sys->size(), formatDouble(L.x()).c_str(),
+                formatDouble(L.y()).c_str(), formatDouble(L.z()).c_str(), formatDouble(sys->volume()).c_str());
+    std::printf("  density        n sigma^3 = %.6g, packing fraction %.6g\n", sys->numberDensity(), packing);
+    for (std::size_t k = 0; k < sys->species.size(); ++k) {
+        std::size_t count = 0;
+        for (const auto& p : sys->particles) count += p.species == k;
+        std::printf("  species %zu      %s: mass %s, diameter %s, %zu particles\n", k, sys->species[k].name.c_str(),
+                    formatDouble(sys->species[k].mass).c_str(), formatDouble(sys->species[k].diameter).c_str(), count);
+    }
+    std::printf("  temperature    %.10g (peculiar kinetic, now)\n", K.trace() / (3.0 * double(sys->size())));
+    std::printf("  time           %s (%llu collisions, %llu events so far)\n", formatDouble(sys->simTime()).c_str(),
+                (unsigned long long)sys->collisions, (unsigned long long)sys->events);
+    std::printf("  dynamics       %s\n", describePlugin(*sys->dynamics).c_str());
+    std::printf("  boundary       %s\n", describePlugin(*sys->boundary).c_str());
+    std::printf("  interaction    %s\n", describePlugin(*sys->interaction).c_str());
+    std::printf("  neighbourhood  %s\n", describePlugin(*sys->neighbourhood).c_str());
+    for (const auto& e : sys->systemEvents) std::printf("  system event   %s\n", describePlugin(*e).c_str());
+    for (const auto& o : sys->outputs) std::printf("  output         %s\n", describePlugin(*o).c_str());
+    std::printf("  random         mt19937_64, seed %llu\n", (unsigned long long)sys->seed);
+    std::printf("  events         %s\n", sys->pendingEvents.empty()
+                                             ? "none saved: they are predicted when the run starts"
+                                             : "saved: a run continues exactly where the last one stopped");
+    return kOk;
+}
+
+}  // namespace ricochet::cli

@@ -1,0 +1,81 @@
+// ricochet init: a new state file.
+#include "commands.hpp"
+#include "generate.hpp"
+#include "options.hpp"
+
+#include "ricochet/errors.hpp"
+#include "ricochet/state_file.hpp"
+#include "ricochet/text_util.hpp"
+
+namespace ricochet::cli {
+
+namespace {
+
+std::array<int, 3> parseCells(const std::string& text) {
+    auto parts = split(text, ',');
+    if (parts.size() != 3) throw InputError("--cells '" + text + "': expected NX,NY,NZ (three integers)");
+    std::array<int, 3> cells{};
+    for (int a = 0; a < 3; ++a) {
+        long long n = parseInteger(parts[a], "--cells");
+        if (n < 1 || n > 100000) throw InputError("--cells '" + text + "': each count must be between 1 and 100000");
+        cells[a] = int(n);
+    }
+    return cells;
+}
+
+/// "NAME:MASS:DIAMETER:FRACTION,..." for mixtures.
+std::vector<SpeciesFraction> parseSpecies(const std::string& text) {
+    std::vector<SpeciesFraction> out;
+    for (const auto& item : split(text, ',')) {
+        auto f = split(item, ':');
+        if (f.size() != 4 || f[0].empty())
+            throw InputError("--species '" + item + "': expected NAME:MASS:DIAMETER:FRACTION");
+        out.push_back({Species{f[0], parseDouble(f[1], "--species mass"), parseDouble(f[2], "--species diameter")},
+                       parseDouble(f[3], "--species fraction")});
+    }
+    return out;
+}
+
+}  // namespace
+
+int init(const std::vector<std::string>& args) {
+    po::options_description options("options");
+    options.add_options()
+        ("help,h", "show this help")
+        ("cells", po::value<std::string>()->default_value("7,7,7"), "FCC unit cells NX,NY,NZ (N = 4 NX NY NZ)")
+        ("density", po::value<double>()->default_value(0.5), "number density n sigma^3 (sets the box)")
+        ("alpha", po::value<double>()->default_value(1.0), "coefficient of restitution in [0, 1]")
+        ("temperature", po::value<double>()->default_value(1.0), "initial temperature kT")
+        ("mass", po::value<double>()->default_value(1.0), "particle mass")
+        ("diameter", po::value<double>()->default_value(1.0), "particle diameter sigma")
+        ("species", po::value<std::string>(), "mixture NAME:MASS:DIAMETER:FRACTION,... (replaces --mass/--diameter)")
+        ("seed", po::value<std::uint64_t>()->default_value(1), "random seed (velocities, and any later randomness)")
+        ("output,o", po::value<std::string>()->required(), "state file to write (.xml.gz, or .xml uncompressed)");
+    po::variables_map vm;
+    if (auto status = parseOptions("init", "-o FILE [options]", options, {}, args, vm)) return *status;
+
+    LatticeSpec spec;
+    std::unique_ptr<System> system;
+    try {
+        spec.cells = parseCells(vm["cells"].as<std::string>());
+        spec.density = vm["density"].as<double>();
+        spec.alpha = vm["alpha"].as<double>();
+        spec.temperature = vm["temperature"].as<double>();
+        spec.seed = vm["seed"].as<std::uint64_t>();
+        if (vm.count("species")) spec.species = parseSpecies(vm["species"].as<std::string>());
+        else spec.species = {{Species{"A", vm["mass"].as<double>(), vm["diameter"].as<double>()}, 1.0}};
+        system = makeLatticeState(spec);
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "ricochet init: %s\n", e.what());
+        return kUsage;
+    }
+    const std::string output = vm["output"].as<std::string>();
+    saveState(*system, output);
+    std::printf("wrote %s: N = %zu, box %s x %s x %s, n sigma^3 = %s, alpha = %s\n", output.c_str(), system->size(),
+                formatDouble(system->boundary->length().x()).c_str(), formatDouble(system->boundary->length().y()).c_str(),
+                formatDouble(system->boundary->length().z()).c_str(), formatDouble(system->numberDensity()).c_str(),
+                formatDouble(spec.alpha).c_str());
+    return kOk;
+}
+
+}  // namespace ricochet::cli

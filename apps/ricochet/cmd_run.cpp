@@ -1,0 +1,144 @@
+// ricochet run: continue a state for a number of collisions or up to a simulated time.
+#include "commands.hpp"
+#include "options.hpp"
+
+#include "ricochet/errors.hpp"
+#include "ricochet/results.hpp"
+#include "ricochet/scheduler.hpp"
+#include "ricochet/state_file.hpp"
+#include "ricochet/text_util.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <unistd.h>
+
+namespace ricochet::cli {
+
+namespace {
+
+volatile std::sig_atomic_t gSignals = 0;
+
+void onSignal(int) {
+    // First signal: finish the current event and save. Second: leave at once.
+    if (gSignals > 0) _exit(kInterrupted);
+    gSignals = 1;
+    Scheduler::requestStop();
+}
+
+std::string stem(const std::string& path) {
+    for (const char* suffix : {".xml.gz", ".xml", ".gz"}) {
+        std::string s(suffix);
+        if (path.size() > s.size() && path.compare(path.size() - s.size(), s.size(), s) == 0)
+            return path.substr(0, path.size() - s.size());
+    }
+    return path;
+}
+
+std::string humanSeconds(double s) {
+    char buffer[64];
+    if (!(s >= 0) || !std::isfinite(s)) return "?";
+    if (s < 120) std::snprintf(buffer, sizeof buffer, "%.0fs", s);
+    else if (s < 7200) std::snprintf(buffer, sizeof buffer, "%.0fmin", s / 60);
+    else std::snprintf(buffer, sizeof buffer, "%.1fh", s / 3600);
+    return buffer;
+}
+
+void printProgress(const Progress& p, bool terminal) {
+    static double lastPrinted = -1e9;
+    if (!terminal && p.wallSeconds - lastPrinted < 10) return;  // logs get a line every 10 s
+    lastPrinted = p.wallSeconds;
+    const double rate = p.wallSeconds > 0 ? double(p.collisions) / p.wallSeconds : 0;
+    double fraction = NAN;
+    if (p.target > 0) fraction = double(p.collisions) / double(p.target);
+    std::string eta = std::isnan(fraction) || fraction <= 0 ? "?" : humanSeconds(p.wallSeconds * (1 - fraction) / fraction);
+    std::fprintf(stderr, "%s%llu collisions%s  t = %.6g  %.3g Mcoll/s  ETA %s   %s", terminal ? "\r" : "",
+                 (unsigned long long)p.collisions,
+                 std::isnan(fraction) ? "" : (" (" + std::to_string(int(100 * fraction)) + "%)").c_str(), p.simTime,
+                 rate / 1e6, eta.c_str(), terminal ? "" : "\n");
+    std::fflush(stderr);
+}
+
+}  // namespace
+
+int run(const std::vector<std::string>& args) {
+    po::options_description options("options");
+    options.add_options()
+        ("help,h", "show this help")
+        ("input", po::value<std::string>()->required(), "state file to continue (positional)")
+        ("collisions,n", po::value<std::uint64_t>(), "stop after this many collisions")
+        ("time,t", po::value<double>(), "stop at this simulated time (absolute)")
+        ("output,o", po::value<std::string>(), "write the final state here")
+        ("results,r", po::value<std::string>(), "results file (XML); default: <output or input>.results.xml")
+        ("summary,s", po::value<std::string>(), "also write the results as flat JSON")
+        ("seed", po::value<std::uint64_t>(), "reseed the random generator stored in the state")
+        ("quiet,q", "no progress line");
+    po::positional_options_description positional;
+    positional.add("input", 1);
+    po::variables_map vm;
+    if (auto status = parseOptions("run", "STATE [options]", options, positional, args, vm)) return *status;
+    if (!vm.count("collisions") && !vm.count("time")) {
+        std::fprintf(stderr, "ricochet run: give --collisions N or --time T (try 'ricochet run --help')\n");
+        return kUsage;
+    }
+    const std::string input = vm["input"].as<std::string>();
+    std::unique_ptr<System> system = loadState(input);
+    if (vm.count("seed")) system->reseed(vm["seed"].as<std::uint64_t>());
+
+    StopCondition stop;
+    if (vm.count("collisions")) stop.collisions = vm["collisions"].as<std::uint64_t>();
+    if (vm.count("time")) {
+        stop.time = vm["time"].as<double>();
+        if (!(stop.time > system->simTime())) {
+            std::fprintf(stderr, "ricochet run: --time %g is not after the state's time %s\n", stop.time,
+                         formatDouble(system->simTime()).c_str());
+            return kUsage;
+        }
+    }
+    const std::string output = vm.count("output") ? vm["output"].as<std::string>() : "";
+    const std::string resultsPath =
+        vm.count("results") ? vm["results"].as<std::string>() : stem(output.empty() ? input : output) + ".results.xml";
+
+    Scheduler scheduler(*system);
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    const bool quiet = vm.count("quiet") > 0;
+    const bool terminal = ::isatty(fileno(stderr));
+    std::string failure;
+    try {
+        scheduler.run(stop, quiet ? std::function<void(const Progress&)>{}
+                                  : [terminal](const Progress& p) { printProgress(p, terminal); });
+    } catch (const RunError& e) {
+        failure = e.what();
+    }
+    if (!quiet && terminal) std::fputc('\n', stderr);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+
+    scheduler.exportEvents();
+    if (!output.empty()) saveState(*system, output);
+    Results results;
+    scheduler.report(results);
+    if (!failure.empty()) results.text("run", "failure", failure);
+    writeAtomically(resultsPath, results.toXml());
+    if (vm.count("summary")) writeAtomically(vm["summary"].as<std::string>(), results.toJson());
+    if (!quiet) {
+        auto show = [&](const char* name) {
+            if (const auto* e = results.find(name))
+                std::printf("  %-24s %.6g%s\n", name, e->values[0],
+                            e->errors.empty() ? "" : (" +- " + formatDouble(e->errors[0])).c_str());
+        };
+        std::printf("%s: %llu collisions in %.3g s (%.3g Mcoll/s); results in %s\n", input.c_str(),
+                    (unsigned long long)scheduler.runCollisions(), scheduler.wallSeconds(),
+                    scheduler.wallSeconds() > 0 ? scheduler.runCollisions() / scheduler.wallSeconds() / 1e6 : 0.0,
+                    resultsPath.c_str());
+        for (const char* key : {"temperature", "pressure", "compressibility_factor", "mean_free_time", "mean_free_path"}) show(key);
+    }
+    if (!failure.empty()) {
+        std::fprintf(stderr, "ricochet run: run failed: %s%s\n", failure.c_str(),
+                     output.empty() ? "" : ("; the state at failure is in " + output).c_str());
+        return kRunFailed;
+    }
+    return gSignals ? kInterrupted : kOk;
+}
+
+}  // namespace ricochet::cli

@@ -1,0 +1,15 @@
+#pragma once
+// The `ricochet` subcommands. Each parses its own options and returns the process exit status.
+#include <string>
+#include <vector>
+
+namespace ricochet::cli {
+
+enum Exit : int { kOk = 0, kRunFailed = 1, kUsage = 2, kBadInput = 3, kInterrupted = 130 };
+
+int init(const std::vector<std::string>& args);
+int run(const std::vector<std::string>& args);
+int info(const std::vector<std::string>& args);
+int plugins(const std::vector<std::string>& args);
+
+}  // namespace ricochet::cli

@@ -1,0 +1,97 @@
+#include "generate.hpp"
+
+#include "ricochet/errors.hpp"
+#include "ricochet/state_file.hpp"
+#include "ricochet/text_util.hpp"
+
+#include <cmath>
+#include <random>
+
+namespace ricochet {
+
+void addPlugin(System& system, const std::string& kind, const std::string& type,
+               const std::vector<std::pair<std::string, std::string>>& attributes) {
+    ptree element;
+    element.put("<xmlattr>.type", type);
+    for (const auto& [name, value] : attributes) element.put("<xmlattr>." + name, value);
+    addPluginFromTree(system, kind, element, "init: ");
+}
+
+void thermalise(System& sys, double temperature) {
+    Vec3 momentum = Vec3::Zero();
+    double totalMass = 0;
+    for (const auto& p : sys.particles) {
+        momentum += sys.species[p.species].mass * p.v;
+        totalMass += sys.species[p.species].mass;
+    }
+    const Vec3 drift = momentum / totalMass;
+    double twiceKinetic = 0;
+    for (auto& p : sys.particles) {
+        p.v -= drift;
+        twiceKinetic += sys.species[p.species].mass * p.v.squaredNorm();
+    }
+    const double current = twiceKinetic / (3.0 * double(sys.size()));
+    if (!(current > 0)) return;
+    const double scale = std::sqrt(temperature / current);
+    for (auto& p : sys.particles) p.v *= scale;
+}
+
+std::unique_ptr<System> makeLatticeState(const LatticeSpec& spec) {
+    for (int a = 0; a < 3; ++a)
+        if (spec.cells[a] < 1) throw InputError("--cells: each count must be at least 1");
+    if (!(spec.density > 0)) throw InputError("--density " + formatDouble(spec.density) + ": must be positive");
+    if (!(spec.temperature > 0)) throw InputError("--temperature " + formatDouble(spec.temperature) + ": must be positive");
+    if (!(spec.alpha >= 0 && spec.alpha <= 1)) throw InputError("--alpha " + formatDouble(spec.alpha) + ": must be in [0, 1]");
+
+    auto system = std::make_unique<System>();
+    System& sys = *system;
+    double fractionSum = 0, maxDiameter = 0;
+    for (const auto& s : spec.species) {
+        if (!(s.species.mass > 0)) throw InputError("species " + s.species.name + ": mass must be positive");
+        if (!(s.species.diameter > 0)) throw InputError("species " + s.species.name + ": diameter must be positive");
+        if (!(s.fraction > 0)) throw InputError("species " + s.species.name + ": fraction must be positive");
+        sys.species.push_back(s.species);
+        fractionSum += s.fraction;
+        maxDiameter = std::max(maxDiameter, s.species.diameter);
+    }
+    const double a = std::cbrt(4.0 / spec.density);  // FCC: 4 particles per cubic unit cell
+    if (a / std::sqrt(2.0) < maxDiameter)
+        throw InputError("--density " + formatDouble(spec.density) + ": too dense for an FCC start with diameter " +
+                         formatDouble(maxDiameter) + " (nearest-neighbour distance " + formatDouble(a / std::sqrt(2.0)) + ")");
+    const Vec3 L(spec.cells[0] * a, spec.cells[1] * a, spec.cells[2] * a);
+    sys.reseed(spec.seed);
+
+    const std::size_t n = 4 * std::size_t(spec.cells[0]) * spec.cells[1] * spec.cells[2];
+    // Species by stratified assignment: species k gets round(fraction_k * N) particles, shuffled.
+    std::vector<std::uint32_t> speciesOf;
+    for (std::size_t k = 0; k < spec.species.size(); ++k) {
+        std::size_t target = k + 1 == spec.species.size() ? n - speciesOf.size()
+                                                          : std::size_t(std::llround(spec.species[k].fraction / fractionSum * double(n)));
+        speciesOf.insert(speciesOf.end(), std::min(target, n - speciesOf.size()), std::uint32_t(k));
+    }
+    std::shuffle(speciesOf.begin(), speciesOf.end(), sys.rng);
+
+    const double basis[4][3] = {{0.25, 0.25, 0.25}, {0.75, 0.75, 0.25}, {0.75, 0.25, 0.75}, {0.25, 0.75, 0.75}};
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    for (int iz = 0; iz < spec.cells[2]; ++iz)
+        for (int iy = 0; iy < spec.cells[1]; ++iy)
+            for (int ix = 0; ix < spec.cells[0]; ++ix)
+                for (const auto& b : basis) {
+                    Particle p;
+                    p.species = speciesOf[sys.particles.size()];
+                    p.r = Vec3((ix + b[0]) * a, (iy + b[1]) * a, (iz + b[2]) * a);
+                    const double sd = std::sqrt(spec.temperature / sys.species[p.species].mass);
+                    p.v = Vec3(gauss(sys.rng), gauss(sys.rng), gauss(sys.rng)) * sd;
+                    sys.particles.push_back(p);
+                }
+    thermalise(sys, spec.temperature);
+
+    addPlugin(sys, "Boundary", "Periodic", {{"lx", formatDouble(L.x())}, {"ly", formatDouble(L.y())}, {"lz", formatDouble(L.z())}});
+    addPlugin(sys, "Dynamics", "Newtonian", {});
+    addPlugin(sys, "Interaction", "HardSphere", {{"alpha", formatDouble(spec.alpha)}});
+    addPlugin(sys, "Neighbourhood", "CellList", {});
+    addPlugin(sys, "Output", "Thermo", {});
+    return system;
+}
+
+}  // namespace ricochet

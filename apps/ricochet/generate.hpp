@@ -1,0 +1,37 @@
+#pragma once
+// Builds new states: an FCC lattice with Maxwell-Boltzmann velocities, plugins chosen by name.
+#include "ricochet/system.hpp"
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ricochet {
+
+struct SpeciesFraction {
+    Species species;
+    double fraction = 1;
+};
+
+struct LatticeSpec {
+    std::array<int, 3> cells{7, 7, 7};
+    double density = 0.5;
+    double temperature = 1;
+    double alpha = 1;
+    std::uint64_t seed = 1;
+    std::vector<SpeciesFraction> species{{Species{"A", 1, 1}, 1}};
+};
+
+/// FCC lattice of 4 * cells particles; the box follows from the density. Velocities are Maxwell-Boltzmann,
+/// shifted to zero total momentum and rescaled to the exact temperature. Throws InputError on bad values.
+std::unique_ptr<System> makeLatticeState(const LatticeSpec& spec);
+
+/// Adds a plugin of `kind` with attributes given as name/value pairs, through the registry.
+void addPlugin(System& system, const std::string& kind, const std::string& type,
+               const std::vector<std::pair<std::string, std::string>>& attributes);
+
+/// Sets every velocity so that total momentum is zero and sum m V^2 / (3N) = temperature exactly.
+void thermalise(System& system, double temperature);
+
+}  // namespace ricochet

@@ -1,0 +1,56 @@
+// ricochet: event-driven molecular dynamics of hard and granular spheres.
+#include "commands.hpp"
+
+#include "ricochet/errors.hpp"
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+namespace {
+
+const char* kUsageText =
+    "usage: ricochet <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  init      create a new state file (FCC lattice, Maxwell-Boltzmann velocities)\n"
+    "  run       run a state file for a number of collisions or a simulated time\n"
+    "  info      describe what a state file holds\n"
+    "  plugins   list the plugins of every kind with their parameters\n"
+    "\n"
+    "'ricochet <command> --help' describes each command.\n"
+    "exit status: 0 success, 1 run failed, 2 bad command line, 3 bad input file, 130 interrupted\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace ricochet::cli;
+    if (argc < 2) {
+        std::fputs(kUsageText, stderr);
+        return kUsage;
+    }
+    std::string command = argv[1];
+    std::vector<std::string> args(argv + 2, argv + argc);
+    if (command == "--help" || command == "-h" || command == "help") {
+        std::fputs(kUsageText, stdout);
+        return kOk;
+    }
+    try {
+        if (command == "init") return init(args);
+        if (command == "run") return run(args);
+        if (command == "info") return info(args);
+        if (command == "plugins") return plugins(args);
+    } catch (const ricochet::InputError& e) {
+        std::fprintf(stderr, "ricochet %s: error: %s\n", command.c_str(), e.what());
+        return kBadInput;
+    } catch (const ricochet::RunError& e) {
+        std::fprintf(stderr, "ricochet %s: run failed: %s\n", command.c_str(), e.what());
+        return kRunFailed;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "ricochet %s: error: %s\n", command.c_str(), e.what());
+        return kRunFailed;
+    }
+    std::fprintf(stderr, "ricochet: unknown command '%s' (try 'ricochet --help')\n", command.c_str());
+    return kUsage;
+}

@@ -1,0 +1,47 @@
+#pragma once
+// Calendar queue with one entry per particle (after G. Paul, J. Comput. Phys. 221, 615 (2007)): an array
+// of time buckets over a moving window plus an overflow list. Insert, update and erase are O(1); popping
+// scans the current bucket, which holds O(1) entries when the bucket width is tuned to the event rate.
+//
+// Order is exact and independent of the tuning: entries are popped by (time, id), because the bucket index
+// is a monotonic function of time. That is what makes a continued run identical to an uninterrupted one.
+#include <cstdint>
+#include <vector>
+
+namespace ricochet {
+
+class EventQueue {
+public:
+    /// `size` ids; window of `buckets` buckets of width `width` starting at `start`.
+    void reset(std::uint32_t size, double start, double width, std::uint32_t buckets);
+    /// Inserts or moves id to `time` (time >= the last popped time).
+    void update(std::uint32_t id, double time);
+    void erase(std::uint32_t id);
+    bool empty() const { return count_ == 0; }
+    std::uint32_t size() const { return count_; }
+    /// Id with the earliest (time, id); the queue must not be empty.
+    std::uint32_t top();
+    double time(std::uint32_t id) const { return key_[id]; }
+    double width() const { return width_; }
+    std::uint32_t buckets() const { return nBuckets_; }
+
+private:
+    static constexpr std::int32_t kNone = -1;
+    std::uint32_t bucketOf(double time) const;
+    void link(std::uint32_t id, std::uint32_t bucket);
+    void unlink(std::uint32_t id);
+    void advanceWindow();
+    bool before(std::uint32_t a, std::uint32_t b) const {
+        return key_[a] < key_[b] || (key_[a] == key_[b] && a < b);
+    }
+
+    std::vector<double> key_;
+    std::vector<std::int32_t> next_, prev_;
+    std::vector<std::uint32_t> bucket_;  ///< bucket of each id, or kAbsent
+    std::vector<std::int32_t> head_;     ///< nBuckets_ + 1 lists; the last is the overflow
+    double start_ = 0, width_ = 1, invWidth_ = 1;
+    std::uint32_t nBuckets_ = 1, current_ = 0, count_ = 0;
+    std::int32_t cachedTop_ = kNone;
+};
+
+}  // namespace ricochet

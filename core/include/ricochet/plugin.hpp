@@ -1,0 +1,208 @@
+#pragma once
+// The plugin kinds the scheduler knows. Concrete plugins live in plugins/ and register themselves;
+// nothing in core/ names one of them.
+#include "ricochet/params.hpp"
+#include "ricochet/particle.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace ricochet {
+
+class System;
+class Results;
+
+/// Common to every plugin: it describes itself and saves itself, so a final state is a valid start.
+class Plugin {
+public:
+    virtual ~Plugin() = default;
+    virtual const PluginSchema& schema() const = 0;
+    /// Writes every parameter (defaults included) and any state needed to continue exactly.
+    virtual void save(ConfigWriter& out) const = 0;
+    /// Local times were shifted by -shift (precision rebasing): move stored times with them.
+    virtual void onRebase(double /*shift*/) {}
+    const std::string& type() const { return schema().type(); }
+};
+
+// ---------------------------------------------------------------------------------------------------------
+/// Free flight between events and the frame in which statistics are taken. Every dynamics here moves
+/// particles on straight lab-frame lines (true of Newtonian and of force-free SLLOD); what differs is the
+/// peculiar velocity and how the peculiar kinetic tensor evolves between events.
+class Dynamics : public Plugin {
+public:
+    /// Strain rate of the imposed homogeneous shear (flow x, gradient y); 0 for none.
+    virtual double shearRate() const { return 0; }
+    /// Peculiar velocity (relative to the streaming flow) of lab velocity v at position r.
+    virtual Vec3 peculiar(const Vec3& v, const Vec3& /*r*/) const { return v; }
+    Vec3 peculiarVelocity(const Particle& p, double t) const { return peculiar(p.v, p.positionAt(t)); }
+    /// Distance travelled relative to the flow in a free flight of length tau that ends with peculiar
+    /// velocity V.
+    virtual double flightLength(const Vec3& V, double tau) const { return V.norm() * tau; }
+    /// Advances the total peculiar kinetic tensor K = sum m V V over a free flight of length tau in which no
+    /// particle collides, and adds its exact time integral to `integral`. O(1): needs only K itself.
+    virtual void advanceKinetic(Mat3& K, double tau, Mat3& integral) const { integral += K * tau; }
+};
+
+// ---------------------------------------------------------------------------------------------------------
+/// A periodic box whose images above and below in y may slide along x (Lees-Edwards). A plain periodic box
+/// is the case of zero sliding velocity. Images are resolved here, inline, without virtual calls.
+class Boundary : public Plugin {
+public:
+    const Vec3& length() const { return length_; }
+    double volume() const { return length_.prod(); }
+    /// Velocity of the y+1 image relative to the box (gamma_dot * L_y).
+    double slidingVelocity() const { return slidingVelocity_; }
+    /// x displacement of the y+1 image at local time t, in [0, L_x).
+    double offset(double t) const {
+        double d = std::fmod(offsetAtZero_ + slidingVelocity_ * t, length_.x());
+        return d < 0 ? d + length_.x() : d;
+    }
+    /// Shifts dr = r_i - r_j and dv = v_i - v_j to the image (nx, ny, nz) of j, given the current offset.
+    /// The one place where images are applied: predictions and collisions round identically.
+    void applyImage(Vec3& dr, Vec3& dv, int nx, int ny, int nz, double currentOffset) const {
+        if (ny != 0) {
+            dr.x() -= ny * currentOffset;
+            dr.y() -= ny * length_.y();
+            dv.x() -= ny * slidingVelocity_;
+        }
+        if (nx != 0) dr.x() -= nx * length_.x();
+        if (nz != 0) dr.z() -= nz * length_.z();
+    }
+    /// Turns dr, dv into those of the nearest image of j at local time t.
+    void minimumImage(Vec3& dr, Vec3& dv, double t) const {
+        const int ny = int(std::rint(dr.y() / length_.y()));
+        const double d = ny != 0 ? offset(t) : 0.0;
+        const double x = dr.x() - ny * d;
+        const int nx = int(std::rint(x / length_.x()));
+        const int nz = int(std::rint(dr.z() / length_.z()));
+        applyImage(dr, dv, nx, ny, nz, d);
+    }
+    /// Particle p, streamed to time t, leaves the box through the face of `axis` in `direction` (+1/-1):
+    /// put it back inside, adjusting velocity for sliding images.
+    void wrap(Particle& p, int axis, int direction, double t) const {
+        if (axis == 1) {
+            const double d = offset(t);
+            p.r.y() -= direction * length_.y();
+            p.r.x() -= direction * d;
+            p.v.x() -= direction * slidingVelocity_;
+            wrapInto(p.r.x(), length_.x());
+        } else {
+            p.r[axis] -= direction * length_[axis];
+        }
+    }
+    void onRebase(double shift) override { offsetAtZero_ = offset(shift); }
+
+protected:
+    static void wrapInto(double& x, double L) {
+        if (x >= L) x -= L;
+        if (x < 0) x += L;
+    }
+    Vec3 length_ = Vec3::Ones();
+    double slidingVelocity_ = 0;
+    double offsetAtZero_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------------------
+/// Image of a partner: offsets (nx, ny, nz) in {-1, 0, 1}, packed as (nx+1) + 3(ny+1) + 9(nz+1).
+struct ImageCode {
+    static constexpr std::uint8_t kPrimary = 13;
+    static std::uint8_t pack(int nx, int ny, int nz) { return std::uint8_t((nx + 1) + 3 * (ny + 1) + 9 * (nz + 1)); }
+    static int nx(std::uint8_t c) { return c % 3 - 1; }
+    static int ny(std::uint8_t c) { return (c / 3) % 3 - 1; }
+    static int nz(std::uint8_t c) { return c / 9 - 1; }
+};
+
+/// What a neighbourhood hands the interaction for one prediction: partner ids and the image of each.
+/// Reused between predictions so the hot path does not allocate.
+struct Candidates {
+    std::vector<std::uint32_t> ids;
+    std::vector<std::uint8_t> images;
+    void clear() {
+        ids.clear();
+        images.clear();
+    }
+    void add(std::uint32_t id, std::uint8_t image) {
+        ids.push_back(id);
+        images.push_back(image);
+    }
+};
+
+struct PairEvent {
+    double time = INFINITY;
+    std::uint32_t partner = UINT32_MAX;
+};
+
+/// Everything an output may want to know about one collision.
+struct CollisionRecord {
+    double time = 0;
+    std::uint32_t i = 0, j = 0;
+    Vec3 rij;                   ///< r_i - r_j at contact (nearest image)
+    Vec3 viBefore, vjBefore;    ///< lab velocities
+    Vec3 viAfter, vjAfter;
+    Vec3 impulse;               ///< momentum given to i (j receives -impulse)
+    double energyLoss = 0;      ///< kinetic energy lost, >= 0
+    double normalSpeed2 = 0;    ///< (r_hat . v_ij)^2 before the collision
+};
+
+/// Pair interaction: predicts pair events from candidates and executes them.
+class Interaction : public Plugin {
+public:
+    /// Largest distance at which two particles interact (sets the neighbourhood's cell size).
+    virtual double range() const = 0;
+    /// Earliest event of particle i (already streamed to `now`) with any of the candidates.
+    virtual PairEvent predict(std::uint32_t i, const Candidates& c, double now) const = 0;
+    /// Executes the event of i and j at `now`. Returns false if it turned out to be no collision (the pair
+    /// was receding within round-off): nothing is changed then.
+    virtual bool collide(std::uint32_t i, std::uint32_t j, double now, CollisionRecord& record) = 0;
+};
+
+// ---------------------------------------------------------------------------------------------------------
+/// Finds candidate partners and owns its own per-particle events (e.g. cell crossings).
+class Neighbourhood : public Plugin {
+public:
+    /// (Re)builds from the particle positions, or from the state `load` restored.
+    virtual void build() = 0;
+    virtual void gather(std::uint32_t i, double now, Candidates& out) const = 0;
+    /// Time of particle i's next neighbourhood event; `data` is handed back to `execute`.
+    virtual double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const = 0;
+    /// Executes it: the particle may be streamed and wrapped. Returns true if the velocity changed.
+    virtual bool execute(std::uint32_t i, std::uint32_t data, double now) = 0;
+    /// Per-particle state (e.g. cell membership) must be saved for exact continuation.
+    virtual void saveParticleState(ptree& element) const = 0;
+    virtual void loadParticleState(const ptree& element, const std::string& where) = 0;
+    /// Drops saved per-particle state: the next build() starts from the positions.
+    virtual void forgetParticleState() = 0;
+};
+
+// ---------------------------------------------------------------------------------------------------------
+/// An event of the whole system at a scheduled time (sampling tick, DSMC step, boundary bookkeeping).
+class SystemEvent : public Plugin {
+public:
+    virtual double nextTime() const = 0;
+    /// Runs the event at `now` (== nextTime()). Returns particle ids whose trajectories changed, which the
+    /// scheduler re-predicts; `allChanged` asks for all of them.
+    virtual void fire(double now, std::vector<std::uint32_t>& changed, bool& allChanged) = 0;
+};
+
+// ---------------------------------------------------------------------------------------------------------
+struct RunInfo {
+    std::uint64_t targetCollisions = 0;  ///< 0: none
+    double targetTime = INFINITY;
+};
+
+/// Measures and reports. Hooks that a plugin does not ask for are never called.
+class Output : public Plugin {
+public:
+    enum Hook : unsigned { Collisions = 1, Samples = 2 };
+    virtual unsigned hooks() const = 0;
+    virtual void onRunStart(double /*now*/, const RunInfo&) {}
+    virtual void onCollision(const CollisionRecord&) {}
+    /// Interval for the Samples hook (local time); particles are read with positionAt(now), not moved.
+    virtual double sampleInterval() const { return INFINITY; }
+    virtual void onSample(double /*now*/) {}
+    virtual void onRunEnd(double now, Results& results) = 0;
+    virtual void onReset() {}
+};
+
+}  // namespace ricochet

@@ -1,0 +1,71 @@
+#pragma once
+// The event loop: pops the earliest event, checks it is still valid (lazy invalidation), executes it
+// through the plugin that owns it, tells the outputs, and re-predicts the particles it changed.
+#include "ricochet/event_queue.hpp"
+#include "ricochet/system.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace ricochet {
+
+class Results;
+
+struct StopCondition {
+    std::uint64_t collisions = UINT64_MAX;  ///< stop after this many collisions in this run
+    double time = INFINITY;                 ///< stop at this absolute simulated time
+};
+
+struct Progress {
+    std::uint64_t collisions = 0, target = 0;
+    double simTime = 0, targetTime = INFINITY, wallSeconds = 0;
+};
+
+class Scheduler {
+public:
+    explicit Scheduler(System& system);
+
+    /// Runs until the stop condition. `progress` is called about once per second of wall time.
+    void run(const StopCondition& stop, const std::function<void(const Progress&)>& progress = {});
+    /// Run-level results (counts, timings) and every output's.
+    void report(Results& results) const;
+    /// Writes pending events back to the System so that a saved state continues exactly.
+    void exportEvents();
+    /// Requests a graceful stop after the current event (safe to call from a signal handler).
+    static void requestStop();
+
+    double wallSeconds() const { return wallSeconds_; }
+    std::uint64_t runCollisions() const { return runCollisions_; }
+    std::uint64_t runEvents() const { return runEvents_; }
+
+    /// Re-predicts particle i at the current time (exposed for tests and system events).
+    void predict(std::uint32_t i);
+
+private:
+    void predictAll();
+    void restoreEvents();
+    void tuneQueue();
+    void rebase();
+    bool executeParticleEvent(std::uint32_t i);
+    void executeSystemEvent(std::size_t k);
+    void updateNextSystemEvent();
+
+    System& sys_;
+    EventQueue queue_;
+    std::vector<PendingEvent> events_;
+    Candidates candidates_;
+    std::vector<Output*> collisionHooks_;
+    std::vector<Output*> sampleHooks_;
+    std::vector<double> nextSample_;
+    std::vector<std::uint32_t> changed_;
+    std::size_t nextSystem_ = SIZE_MAX;
+    double nextSystemTime_ = INFINITY;
+    std::uint64_t rebaseEvery_ = 0;
+    std::uint64_t runCollisions_ = 0, runEvents_ = 0;
+    double wallSeconds_ = 0;
+    double runStartSimTime_ = 0;
+};
+
+}  // namespace ricochet

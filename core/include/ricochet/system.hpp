@@ -1,0 +1,71 @@
+#pragma once
+// Everything a state file holds, in memory: particles, species, the plugins of each kind, the clock.
+#include "ricochet/particle.hpp"
+#include "ricochet/plugin.hpp"
+
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace ricochet {
+
+constexpr int kFormatVersion = 1;
+
+/// A particle's pending event as saved in the state file (so a continuation is exact).
+struct PendingEvent {
+    enum Kind : std::uint8_t { None = 0, Pair = 1, Neighbourhood = 2 };
+    double time = INFINITY;
+    Kind kind = None;
+    std::uint32_t partner = 0;       ///< Pair: partner id; Neighbourhood: the plugin's event data
+    std::uint32_t partnerCount = 0;  ///< Pair: partner's count when predicted (lazy invalidation)
+};
+
+class System {
+public:
+    System();
+    ~System();
+    System(const System&) = delete;
+    System& operator=(const System&) = delete;
+
+    std::vector<Particle> particles;
+    std::vector<Species> species;
+
+    std::unique_ptr<Dynamics> dynamics;
+    std::unique_ptr<Boundary> boundary;
+    std::unique_ptr<Interaction> interaction;
+    std::unique_ptr<Neighbourhood> neighbourhood;
+    std::vector<std::unique_ptr<SystemEvent>> systemEvents;
+    std::vector<std::unique_ptr<Output>> outputs;
+
+    /// Local clock. Absolute simulated time is timeOrigin + now; the origin moves forward now and then
+    /// (rebasing) so that event times keep full precision however long the run.
+    double now = 0;
+    double timeOrigin = 0;
+    std::uint64_t collisions = 0;
+    std::uint64_t events = 0;
+
+    std::uint64_t seed = 0;
+    std::mt19937_64 rng;
+
+    /// Pending events, one per particle; empty when the state must be predicted afresh (new or edited).
+    std::vector<PendingEvent> pendingEvents;
+
+    double simTime() const { return timeOrigin + now; }
+    std::size_t size() const { return particles.size(); }
+    double volume() const { return boundary->volume(); }
+    double numberDensity() const { return double(size()) / volume(); }
+    double mass(std::uint32_t i) const { return species[particles[i].species].mass; }
+    double diameter(std::uint32_t i) const { return species[particles[i].species].diameter; }
+    double maxDiameter() const;
+    /// Total peculiar kinetic tensor sum_i m V V at the local time t (particles are not moved).
+    Mat3 kineticTensor(double t) const;
+    Vec3 totalMomentum() const;
+
+    /// Reseeds the generator (used by init and by `run --seed`).
+    void reseed(std::uint64_t newSeed);
+    /// Moves every particle to `now` and forgets pending events: needed after edits to particles.
+    void synchronise();
+};
+
+}  // namespace ricochet

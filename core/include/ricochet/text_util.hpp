@@ -1,0 +1,19 @@
+#pragma once
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace ricochet {
+
+/// Shortest text that reads back to the same double bit for bit (round-trip, "%.17g" at most).
+std::string formatDouble(double x);
+/// Parses a whole string as a double; throws InputError naming `what` on failure.
+double parseDouble(std::string_view text, const std::string& what);
+long long parseInteger(std::string_view text, const std::string& what);
+std::vector<std::string> split(std::string_view text, char sep);
+/// Levenshtein distance, used to suggest the nearest known name.
+std::size_t editDistance(std::string_view a, std::string_view b);
+std::string nearest(const std::string& name, const std::vector<std::string>& candidates);
+std::string join(const std::vector<std::string>& parts, const std::string& sep);
+
+}  // namespace ricochet

@@ -1,0 +1,107 @@
+#include "ricochet/event_queue.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace ricochet {
+
+namespace {
+constexpr std::uint32_t kAbsent = std::numeric_limits<std::uint32_t>::max();
+}
+
+void EventQueue::reset(std::uint32_t size, double start, double width, std::uint32_t buckets) {
+    key_.assign(size, INFINITY);
+    next_.assign(size, kNone);
+    prev_.assign(size, kNone);
+    bucket_.assign(size, kAbsent);
+    nBuckets_ = buckets < 1 ? 1 : buckets;
+    head_.assign(nBuckets_ + 1, kNone);
+    start_ = start;
+    width_ = width > 0 && std::isfinite(width) ? width : 1.0;
+    invWidth_ = 1.0 / width_;
+    current_ = 0;
+    count_ = 0;
+    cachedTop_ = kNone;
+}
+
+std::uint32_t EventQueue::bucketOf(double time) const {
+    // Monotonic in time (IEEE subtraction and multiplication are), so bucket order never contradicts time order.
+    double position = (time - start_) * invWidth_;
+    if (!(position < double(nBuckets_))) return nBuckets_;  // overflow, also +inf
+    std::uint32_t b = position > 0 ? std::uint32_t(position) : 0;
+    return b < current_ ? current_ : b;
+}
+
+void EventQueue::link(std::uint32_t id, std::uint32_t b) {
+    bucket_[id] = b;
+    prev_[id] = kNone;
+    next_[id] = head_[b];
+    if (head_[b] != kNone) prev_[head_[b]] = std::int32_t(id);
+    head_[b] = std::int32_t(id);
+}
+
+void EventQueue::unlink(std::uint32_t id) {
+    std::uint32_t b = bucket_[id];
+    if (prev_[id] != kNone) next_[prev_[id]] = next_[id];
+    else head_[b] = next_[id];
+    if (next_[id] != kNone) prev_[next_[id]] = prev_[id];
+    bucket_[id] = kAbsent;
+}
+
+void EventQueue::update(std::uint32_t id, double time) {
+    if (bucket_[id] != kAbsent) unlink(id);
+    else ++count_;
+    key_[id] = time;
+    std::uint32_t b = bucketOf(time);
+    link(id, b);
+    if (cachedTop_ == std::int32_t(id)) cachedTop_ = kNone;
+    else if (cachedTop_ != kNone && b == current_ && before(id, std::uint32_t(cachedTop_))) cachedTop_ = std::int32_t(id);
+}
+
+void EventQueue::erase(std::uint32_t id) {
+    if (bucket_[id] == kAbsent) return;
+    unlink(id);
+    --count_;
+    if (cachedTop_ == std::int32_t(id)) cachedTop_ = kNone;
+}
+
+void EventQueue::advanceWindow() {
+    // Everything left is in the overflow list: start a new window at its earliest entry and spread it out.
+    std::int32_t list = head_[nBuckets_];
+    head_[nBuckets_] = kNone;
+    double earliest = INFINITY;
+    for (std::int32_t k = list; k != kNone; k = next_[k]) earliest = std::min(earliest, key_[k]);
+    if (std::isfinite(earliest)) start_ = earliest;
+    current_ = 0;
+    for (std::int32_t k = list; k != kNone;) {
+        std::int32_t following = next_[k];
+        link(std::uint32_t(k), bucketOf(key_[k]));
+        k = following;
+    }
+}
+
+std::uint32_t EventQueue::top() {
+    if (cachedTop_ != kNone) return std::uint32_t(cachedTop_);
+    while (head_[current_] == kNone) {
+        if (current_ + 1 < nBuckets_) {
+            ++current_;
+            continue;
+        }
+        advanceWindow();
+        if (head_[0] == kNone) {
+            // Only entries at +infinity remain (e.g. a lone particle with nothing to hit): not cached, because a
+            // finite entry inserted later into any bucket must win.
+            std::int32_t best = head_[nBuckets_];
+            for (std::int32_t k = next_[best]; k != kNone; k = next_[k])
+                if (before(std::uint32_t(k), std::uint32_t(best))) best = k;
+            return std::uint32_t(best);
+        }
+    }
+    std::int32_t best = head_[current_];
+    for (std::int32_t k = next_[best]; k != kNone; k = next_[k])
+        if (before(std::uint32_t(k), std::uint32_t(best))) best = k;
+    cachedTop_ = best;
+    return std::uint32_t(best);
+}
+
+}  // namespace ricochet

@@ -1,0 +1,231 @@
+#include "ricochet/scheduler.hpp"
+
+#include "ricochet/errors.hpp"
+#include "ricochet/results.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <csignal>
+
+namespace ricochet {
+
+namespace {
+volatile std::sig_atomic_t gStopRequested = 0;
+using Clock = std::chrono::steady_clock;
+}  // namespace
+
+void Scheduler::requestStop() { gStopRequested = 1; }
+
+Scheduler::Scheduler(System& system) : sys_(system) {
+    if (!sys_.dynamics || !sys_.boundary || !sys_.interaction || !sys_.neighbourhood)
+        throw InputError("a state needs a Dynamics, a Boundary, an Interaction and a Neighbourhood");
+    for (auto& o : sys_.outputs) {
+        if (o->hooks() & Output::Collisions) collisionHooks_.push_back(o.get());
+        if (o->hooks() & Output::Samples) sampleHooks_.push_back(o.get());
+    }
+    // Rebasing is O(N); every 64 N events it costs under 2 % of one event each.
+    rebaseEvery_ = 64 * std::max<std::uint64_t>(sys_.size(), 1024);
+    sys_.neighbourhood->build();
+    if (sys_.pendingEvents.size() == sys_.size()) restoreEvents();
+    else predictAll();
+    updateNextSystemEvent();
+}
+
+void Scheduler::tuneQueue() {
+    // Bucket width from the mean time to the next event, so a bucket holds about one event.
+    double sum = 0;
+    std::size_t finite = 0;
+    for (const auto& e : events_)
+        if (std::isfinite(e.time)) sum += e.time - sys_.now, ++finite;
+    const std::uint32_t n = std::uint32_t(std::max<std::size_t>(sys_.size(), 1));
+    double horizon = finite ? sum / double(finite) : 1.0;
+    if (!(horizon > 0)) horizon = 1.0;
+    queue_.reset(n, sys_.now, horizon / n, 2 * n);
+    for (std::uint32_t i = 0; i < n; ++i) queue_.update(i, events_[i].time);
+}
+
+void Scheduler::predictAll() {
+    events_.assign(sys_.size(), PendingEvent{});
+    queue_.reset(std::uint32_t(sys_.size()), sys_.now, 1.0, 1);
+    for (std::uint32_t i = 0; i < sys_.size(); ++i) predict(i);
+    tuneQueue();
+}
+
+void Scheduler::restoreEvents() {
+    events_ = sys_.pendingEvents;
+    tuneQueue();
+}
+
+void Scheduler::exportEvents() { sys_.pendingEvents = events_; }
+
+void Scheduler::predict(std::uint32_t i) {
+    Particle& p = sys_.particles[i];
+    p.streamTo(sys_.now);
+    std::uint32_t data = 0;
+    const double crossing = sys_.neighbourhood->nextEvent(i, sys_.now, data);
+    candidates_.clear();
+    sys_.neighbourhood->gather(i, sys_.now, candidates_);
+    const PairEvent pair = sys_.interaction->predict(i, candidates_, sys_.now);
+    PendingEvent& e = events_[i];
+    if (pair.time <= crossing && std::isfinite(pair.time))
+        e = {pair.time, PendingEvent::Pair, pair.partner, sys_.particles[pair.partner].count};
+    else if (std::isfinite(crossing))
+        e = {crossing, PendingEvent::Neighbourhood, data, 0};
+    else
+        e = PendingEvent{};
+    queue_.update(i, e.time);
+}
+
+bool Scheduler::executeParticleEvent(std::uint32_t i) {
+    PendingEvent& e = events_[i];
+    if (e.kind == PendingEvent::Pair) {
+        const std::uint32_t j = e.partner;
+        if (sys_.particles[j].count != e.partnerCount) {  // the partner moved on since: stale
+            predict(i);
+            return false;
+        }
+        CollisionRecord record;
+        if (!sys_.interaction->collide(i, j, sys_.now, record)) {
+            predict(i);
+            return false;
+        }
+        ++sys_.particles[i].count;
+        ++sys_.particles[j].count;
+        ++sys_.collisions;
+        ++runCollisions_;
+        for (Output* o : collisionHooks_) o->onCollision(record);
+        predict(i);
+        predict(j);
+        return true;
+    }
+    if (e.kind == PendingEvent::Neighbourhood) {
+        if (sys_.neighbourhood->execute(i, e.partner, sys_.now)) ++sys_.particles[i].count;
+        predict(i);
+        return false;
+    }
+    throw RunError("internal error: popped particle " + std::to_string(i) + " without an event");
+}
+
+void Scheduler::updateNextSystemEvent() {
+    nextSystem_ = SIZE_MAX;
+    nextSystemTime_ = INFINITY;
+    for (std::size_t k = 0; k < sys_.systemEvents.size(); ++k) {
+        double t = sys_.systemEvents[k]->nextTime();
+        if (t < nextSystemTime_) nextSystemTime_ = t, nextSystem_ = k;
+    }
+}
+
+void Scheduler::executeSystemEvent(std::size_t k) {
+    sys_.now = nextSystemTime_;
+    ++sys_.events;
+    ++runEvents_;
+    changed_.clear();
+    bool all = false;
+    sys_.systemEvents[k]->fire(sys_.now, changed_, all);
+    if (all) {
+        for (auto& p : sys_.particles) ++p.count;
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) predict(i);
+    } else {
+        for (std::uint32_t i : changed_) ++sys_.particles[i].count;
+        for (std::uint32_t i : changed_) predict(i);
+    }
+    updateNextSystemEvent();
+}
+
+void Scheduler::rebase() {
+    const double shift = sys_.now;
+    if (shift == 0) return;
+    for (auto& p : sys_.particles) p.t -= shift;
+    for (auto& e : events_) e.time -= shift;
+    for (double& t : nextSample_) t -= shift;
+    sys_.timeOrigin += shift;
+    sys_.now = 0;
+    sys_.boundary->onRebase(shift);
+    sys_.dynamics->onRebase(shift);
+    sys_.interaction->onRebase(shift);
+    sys_.neighbourhood->onRebase(shift);
+    for (auto& e : sys_.systemEvents) e->onRebase(shift);
+    for (auto& o : sys_.outputs) o->onRebase(shift);
+    tuneQueue();
+    updateNextSystemEvent();
+}
+
+void Scheduler::run(const StopCondition& stop, const std::function<void(const Progress&)>& progress) {
+    gStopRequested = 0;
+    const auto wallStart = Clock::now();
+    auto lastReport = wallStart;
+    runStartSimTime_ = sys_.simTime();
+    RunInfo info;
+    info.targetCollisions = stop.collisions == UINT64_MAX ? 0 : stop.collisions;
+    info.targetTime = stop.time;
+    for (auto& o : sys_.outputs) o->onRunStart(sys_.now, info);
+    nextSample_.clear();
+    for (Output* o : sampleHooks_) nextSample_.push_back(sys_.now + o->sampleInterval());
+
+    auto report = [&](Clock::time_point now) {
+        Progress pr;
+        pr.collisions = runCollisions_;
+        pr.target = info.targetCollisions;
+        pr.simTime = sys_.simTime();
+        pr.targetTime = stop.time;
+        pr.wallSeconds = std::chrono::duration<double>(now - wallStart).count();
+        progress(pr);
+    };
+
+    while (!gStopRequested) {
+        if (runCollisions_ >= stop.collisions) break;
+        const std::uint32_t i = queue_.top();
+        const double particleTime = queue_.time(i);
+        double sampleTime = INFINITY;
+        std::size_t sampler = 0;
+        for (std::size_t k = 0; k < nextSample_.size(); ++k)
+            if (nextSample_[k] < sampleTime) sampleTime = nextSample_[k], sampler = k;
+        const double next = std::min({particleTime, nextSystemTime_, sampleTime});
+        const double stopLocal = stop.time - sys_.timeOrigin;
+        if (next > stopLocal) {
+            if (std::isfinite(stopLocal)) sys_.now = std::max(sys_.now, stopLocal);
+            break;
+        }
+        if (!std::isfinite(next)) throw RunError("no events left: nothing will ever happen again (isolated particles?)");
+
+        if (sampleTime <= next) {
+            sampleHooks_[sampler]->onSample(sampleTime);
+            nextSample_[sampler] += sampleHooks_[sampler]->sampleInterval();
+            continue;
+        }
+        if (nextSystemTime_ <= particleTime) {
+            executeSystemEvent(nextSystem_);
+        } else {
+            sys_.now = particleTime;
+            ++sys_.events;
+            ++runEvents_;
+            executeParticleEvent(i);
+        }
+        if (sys_.events % rebaseEvery_ == 0) rebase();
+
+        if (progress && (runEvents_ & 0x3fff) == 0) {
+            auto now = Clock::now();
+            if (now - lastReport >= std::chrono::seconds(1)) {
+                lastReport = now;
+                report(now);
+            }
+        }
+    }
+    wallSeconds_ = std::chrono::duration<double>(Clock::now() - wallStart).count();
+    if (progress) report(Clock::now());
+}
+
+void Scheduler::report(Results& results) const {
+    results.scalar("run", "collisions", double(runCollisions_));
+    results.scalar("run", "events", double(runEvents_));
+    results.scalar("run", "total_collisions", double(sys_.collisions));
+    results.scalar("run", "sim_time", sys_.simTime());
+    results.scalar("run", "run_time", sys_.simTime() - runStartSimTime_);
+    results.scalar("run", "wall_time", wallSeconds_);
+    results.scalar("run", "collisions_per_second", wallSeconds_ > 0 ? double(runCollisions_) / wallSeconds_ : 0.0);
+    results.scalar("run", "particles", double(sys_.size()));
+    for (const auto& o : sys_.outputs) o->onRunEnd(sys_.now, results);
+}
+
+}  // namespace ricochet

@@ -1,0 +1,410 @@
+#include "ricochet/state_file.hpp"
+
+#include "ricochet/errors.hpp"
+#include "ricochet/registry.hpp"
+#include "ricochet/text_util.hpp"
+
+#include <boost/property_tree/xml_parser.hpp>
+#include <zlib.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace ricochet {
+
+namespace {
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string gunzip(const std::string& bytes, const std::string& path) {
+    z_stream z{};
+    if (inflateInit2(&z, 15 + 32) != Z_OK) throw InputError(path + ": cannot initialise zlib");
+    std::string out;
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
+    z.avail_in = uInt(bytes.size());
+    char buffer[1 << 16];
+    int rc = Z_OK;
+    while (rc != Z_STREAM_END) {
+        z.next_out = reinterpret_cast<Bytef*>(buffer);
+        z.avail_out = sizeof buffer;
+        rc = inflate(&z, Z_NO_FLUSH);
+        if (rc != Z_OK && rc != Z_STREAM_END) {
+            inflateEnd(&z);
+            throw InputError(path + ": corrupt gzip data (" + (z.msg ? z.msg : "zlib error " + std::to_string(rc)) + ")");
+        }
+        out.append(buffer, sizeof buffer - z.avail_out);
+        if (rc != Z_STREAM_END && z.avail_in == 0 && z.avail_out != 0) {
+            inflateEnd(&z);
+            throw InputError(path + ": truncated gzip file (the compressed stream ends early)");
+        }
+    }
+    inflateEnd(&z);
+    return out;
+}
+
+std::string gzip(const std::string& bytes) {
+    // A fixed header (no file name, no time stamp) so equal states give equal files byte for byte.
+    z_stream z{};
+    deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
+    std::string out(deflateBound(&z, uLong(bytes.size())) + 64, '\0');
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
+    z.avail_in = uInt(bytes.size());
+    z.next_out = reinterpret_cast<Bytef*>(out.data());
+    z.avail_out = uInt(out.size());
+    deflate(&z, Z_FINISH);
+    out.resize(z.total_out);
+    deflateEnd(&z);
+    return out;
+}
+
+std::string attribute(const ptree& element, const std::string& name, const std::string& where) {
+    auto v = element.get_optional<std::string>("<xmlattr>." + name);
+    if (!v) throw InputError(where + ": missing attribute '" + name + "'");
+    return *v;
+}
+
+const ptree& child(const ptree& parent, const std::string& name, const std::string& where) {
+    auto c = parent.get_child_optional(name);
+    if (!c) throw InputError(where + ": missing element <" + name + ">");
+    return *c;
+}
+
+/// Reads whitespace-separated numbers from an element's text, in rows of `columns`.
+class RowReader {
+public:
+    RowReader(const std::string& text, std::vector<std::string> columns, std::string where)
+        : text_(text), columns_(std::move(columns)), where_(std::move(where)) {}
+    bool next() {
+        while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+        if (pos_ >= text_.size()) return false;
+        fields_.clear();
+        for (std::size_t c = 0; c < columns_.size(); ++c) {
+            while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+            std::size_t start = pos_;
+            while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+            if (start == pos_)
+                throw InputError(where_ + ": row " + std::to_string(row_) + " ends after " + std::to_string(c) +
+                                 " of " + std::to_string(columns_.size()) + " columns");
+            fields_.emplace_back(text_.data() + start, pos_ - start);
+        }
+        ++row_;
+        return true;
+    }
+    double real(std::size_t c) const { return parseDouble(fields_[c], context(c)); }
+    long long integer(std::size_t c) const { return parseInteger(fields_[c], context(c)); }
+    std::size_t row() const { return row_ - 1; }
+
+private:
+    std::string context(std::size_t c) const {
+        return where_ + ": row " + std::to_string(row_ - 1) + ", column " + columns_[c];
+    }
+    const std::string& text_;
+    std::vector<std::string> columns_;
+    std::string where_;
+    std::size_t pos_ = 0, row_ = 0;
+    std::vector<std::string_view> fields_;
+};
+
+const std::vector<std::string> kParticleColumns{"id", "species", "x", "y", "z", "vx", "vy", "vz", "t", "count"};
+const std::vector<std::string> kEventColumns{"id", "time", "kind", "partner", "partner_count"};
+
+void checkColumns(const ptree& element, const std::vector<std::string>& expected, const std::string& where) {
+    std::string columns = attribute(element, "columns", where);
+    if (columns != join(expected, " "))
+        throw InputError(where + ": columns='" + columns + "', expected '" + join(expected, " ") + "'");
+}
+
+template <class Kind>
+std::unique_ptr<Kind> makePlugin(System& system, const std::string& kind, const ptree& element, const std::string& where) {
+    std::string type = attribute(element, "type", where);
+    return Registry<Kind>::instance().create(type, kind, element, where + "<" + kind + " type=\"" + type + "\">", system);
+}
+
+void loadParticles(System& system, const ptree& element, const std::string& where) {
+    checkColumns(element, kParticleColumns, where);
+    long long count = parseInteger(attribute(element, "count", where), where + ": count");
+    if (count < 1) throw InputError(where + ": count=" + std::to_string(count) + ": a state needs at least one particle");
+    std::string text = element.get_value<std::string>();
+    RowReader rows(text, kParticleColumns, where);
+    system.particles.reserve(std::size_t(count));
+    while (rows.next()) {
+        long long id = rows.integer(0);
+        if (id != (long long)rows.row())
+            throw InputError(where + ": row " + std::to_string(rows.row()) + " has id " + std::to_string(id) +
+                             " (ids must be 0, 1, 2, ... in order; duplicate or missing id)");
+        long long s = rows.integer(1);
+        if (s < 0 || s >= (long long)system.species.size())
+            throw InputError(where + ": particle " + std::to_string(id) + ": species " + std::to_string(s) +
+                             " is not defined (" + std::to_string(system.species.size()) + " species)");
+        Particle p;
+        p.species = std::uint32_t(s);
+        p.r = Vec3(rows.real(2), rows.real(3), rows.real(4));
+        p.v = Vec3(rows.real(5), rows.real(6), rows.real(7));
+        p.t = rows.real(8);
+        long long c = rows.integer(9);
+        if (c < 0 || c > UINT32_MAX) throw InputError(where + ": particle " + std::to_string(id) + ": bad count");
+        p.count = std::uint32_t(c);
+        system.particles.push_back(p);
+    }
+    if ((long long)system.particles.size() != count)
+        throw InputError(where + ": count=" + std::to_string(count) + " but " + std::to_string(system.particles.size()) +
+                         " particle rows");
+}
+
+void loadEvents(System& system, const ptree& element, const std::string& where) {
+    checkColumns(element, kEventColumns, where);
+    std::string text = element.get_value<std::string>();
+    RowReader rows(text, kEventColumns, where);
+    system.pendingEvents.assign(system.size(), PendingEvent{});
+    std::size_t n = 0;
+    while (rows.next()) {
+        long long id = rows.integer(0);
+        if (id != (long long)rows.row()) throw InputError(where + ": row " + std::to_string(rows.row()) + " has id " + std::to_string(id));
+        if (std::size_t(id) >= system.size()) throw InputError(where + ": more event rows than particles");
+        PendingEvent& e = system.pendingEvents[std::size_t(id)];
+        long long kind = rows.integer(2);
+        if (kind < 0 || kind > 2) throw InputError(where + ": row " + std::to_string(id) + ": kind " + std::to_string(kind) + " is not 0, 1 or 2");
+        e.kind = PendingEvent::Kind(kind);
+        e.time = e.kind == PendingEvent::None ? INFINITY : rows.real(1);
+        e.partner = std::uint32_t(rows.integer(3));
+        e.partnerCount = std::uint32_t(rows.integer(4));
+        if (e.kind == PendingEvent::Pair && e.partner >= system.size())
+            throw InputError(where + ": particle " + std::to_string(id) + ": partner " + std::to_string(e.partner) + " does not exist");
+        ++n;
+    }
+    if (n != system.size()) throw InputError(where + ": " + std::to_string(n) + " event rows for " + std::to_string(system.size()) + " particles");
+}
+
+}  // namespace
+
+std::string readMaybeCompressed(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    std::string bytes = buffer.str();
+    if (bytes.size() >= 2 && (unsigned char)bytes[0] == 0x1f && (unsigned char)bytes[1] == 0x8b) return gunzip(bytes, path);
+    if (endsWith(path, ".gz")) throw InputError(path + ": not a gzip file (name ends in .gz but the data is not compressed)");
+    return bytes;
+}
+
+void writeAtomically(const std::string& path, const std::string& bytes) {
+    std::string data = endsWith(path, ".gz") ? gzip(bytes) : bytes;
+    std::string temporary = path + ".tmp." + std::to_string(::getpid());
+    FILE* f = std::fopen(temporary.c_str(), "wb");
+    if (!f) throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
+    bool ok = std::fwrite(data.data(), 1, data.size(), f) == data.size();
+    ok = (std::fflush(f) == 0) && ok;
+    ok = (::fsync(fileno(f)) == 0 || errno == EINVAL) && ok;
+    int savedErrno = errno;
+    ok = (std::fclose(f) == 0) && ok;
+    if (!ok) {
+        std::remove(temporary.c_str());
+        throw InputError(path + ": write failed (" + std::strerror(savedErrno ? savedErrno : errno) + "); the previous file is untouched");
+    }
+    if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+        int e = errno;
+        std::remove(temporary.c_str());
+        throw InputError(path + ": cannot replace (" + std::strerror(e) + ")");
+    }
+}
+
+ptree parseXml(const std::string& text, const std::string& path) {
+    ptree tree;
+    std::istringstream in(text);
+    try {
+        boost::property_tree::read_xml(in, tree, boost::property_tree::xml_parser::trim_whitespace);
+    } catch (const boost::property_tree::xml_parser_error& e) {
+        throw InputError(path + ": malformed XML at line " + std::to_string(e.line()) + ": " + e.message());
+    }
+    return tree;
+}
+
+std::string formatXml(const ptree& tree) {
+    std::ostringstream out;
+    boost::property_tree::write_xml(out, tree, boost::property_tree::xml_writer_make_settings<std::string>(' ', 1));
+    return out.str();
+}
+
+void addPluginFromTree(System& system, const std::string& kind, const ptree& element, const std::string& where) {
+    if (kind == "Dynamics") system.dynamics = makePlugin<Dynamics>(system, kind, element, where);
+    else if (kind == "Boundary") system.boundary = makePlugin<Boundary>(system, kind, element, where);
+    else if (kind == "Interaction") system.interaction = makePlugin<Interaction>(system, kind, element, where);
+    else if (kind == "Neighbourhood") system.neighbourhood = makePlugin<Neighbourhood>(system, kind, element, where);
+    else if (kind == "SystemEvent") system.systemEvents.push_back(makePlugin<SystemEvent>(system, kind, element, where));
+    else if (kind == "Output") system.outputs.push_back(makePlugin<Output>(system, kind, element, where));
+    else throw InputError(where + ": unknown plugin kind '" + kind + "'");
+}
+
+std::unique_ptr<System> stateFromTree(const ptree& tree, const std::string& path) {
+    auto system = std::make_unique<System>();
+    System& sys = *system;
+    auto rootOpt = tree.get_child_optional("Ricochet");
+    if (!rootOpt) throw InputError(path + ": not a Ricochet state file (no <Ricochet> root element)");
+    const ptree& root = *rootOpt;
+    const std::string at = path + ": ";
+    std::string version = attribute(root, "version", at + "<Ricochet>");
+    if (version != std::to_string(kFormatVersion))
+        throw InputError(at + "<Ricochet version=\"" + version + "\">: this build reads format version " +
+                         std::to_string(kFormatVersion));
+
+    const ptree& clock = child(root, "Clock", at + "<Ricochet>");
+    const std::string clockAt = at + "<Clock>";
+    sys.timeOrigin = parseDouble(attribute(clock, "time_origin", clockAt), clockAt + ": time_origin");
+    sys.now = parseDouble(attribute(clock, "now", clockAt), clockAt + ": now");
+    sys.collisions = std::uint64_t(parseInteger(attribute(clock, "collisions", clockAt), clockAt + ": collisions"));
+    sys.events = std::uint64_t(parseInteger(attribute(clock, "events", clockAt), clockAt + ": events"));
+
+    const ptree& random = child(root, "Random", at + "<Ricochet>");
+    sys.seed = std::uint64_t(parseInteger(attribute(random, "seed", at + "<Random>"), at + "<Random>: seed"));
+    std::string rngState = random.get_value<std::string>();
+    if (rngState.empty()) sys.reseed(sys.seed);
+    else {
+        std::istringstream in(rngState);
+        in >> sys.rng;
+        if (!in) throw InputError(at + "<Random>: the generator state is not valid mt19937_64 state");
+    }
+
+    const ptree& speciesList = child(root, "SpeciesList", at + "<Ricochet>");
+    for (const auto& [name, s] : speciesList) {
+        if (name == "<xmlattr>") continue;
+        std::string where = at + "<SpeciesList><Species #" + std::to_string(sys.species.size()) + ">";
+        if (name != "Species") throw InputError(at + "<SpeciesList>: unexpected element <" + name + ">");
+        long long id = parseInteger(attribute(s, "id", where), where + ": id");
+        if (id != (long long)sys.species.size()) throw InputError(where + ": id " + std::to_string(id) + " out of order");
+        Species sp;
+        sp.name = attribute(s, "name", where);
+        sp.mass = parseDouble(attribute(s, "mass", where), where + ": mass");
+        sp.diameter = parseDouble(attribute(s, "diameter", where), where + ": diameter");
+        if (!(sp.mass > 0)) throw InputError(where + ": mass " + formatDouble(sp.mass) + " must be positive");
+        if (!(sp.diameter > 0)) throw InputError(where + ": diameter " + formatDouble(sp.diameter) + " must be positive");
+        sys.species.push_back(sp);
+    }
+    if (sys.species.empty()) throw InputError(at + "<SpeciesList>: no species defined");
+
+    loadParticles(sys, child(root, "Particles", at + "<Ricochet>"), at + "<Particles>");
+
+    addPluginFromTree(sys, "Boundary", child(root, "Boundary", at + "<Ricochet>"), at);
+    addPluginFromTree(sys, "Dynamics", child(root, "Dynamics", at + "<Ricochet>"), at);
+    addPluginFromTree(sys, "Interaction", child(root, "Interaction", at + "<Ricochet>"), at);
+    const ptree& neighbourhood = child(root, "Neighbourhood", at + "<Ricochet>");
+    addPluginFromTree(sys, "Neighbourhood", neighbourhood, at);
+    if (auto list = root.get_child_optional("SystemEvents"))
+        for (const auto& [name, e] : *list)
+            if (name != "<xmlattr>") addPluginFromTree(sys, "SystemEvent", e, at + "<SystemEvents>");
+    if (auto list = root.get_child_optional("Outputs"))
+        for (const auto& [name, e] : *list)
+            if (name != "<xmlattr>") addPluginFromTree(sys, "Output", e, at + "<Outputs>");
+
+    for (std::size_t i = 0; i < sys.size(); ++i) {
+        const Particle& p = sys.particles[i];
+        const Vec3& L = sys.boundary->length();
+        for (int a = 0; a < 3; ++a) {
+            double slack = 1e-9 * L[a];
+            if (p.r[a] < -slack || p.r[a] > L[a] + slack)
+                throw InputError(at + "<Particles>: particle " + std::to_string(i) + " is outside the box (" +
+                                 "xyz"[a] + " = " + formatDouble(p.r[a]) + ", box length " + formatDouble(L[a]) + ")");
+        }
+    }
+
+    if (auto events = root.get_child_optional("Events")) {
+        loadEvents(sys, *events, at + "<Events>");
+        sys.neighbourhood->loadParticleState(neighbourhood, at + "<Neighbourhood>");
+    }
+    return system;
+}
+
+std::unique_ptr<System> loadState(const std::string& path) {
+    return stateFromTree(parseXml(readMaybeCompressed(path), path), path);
+}
+
+namespace {
+
+template <class P>
+void savePlugin(ptree& parent, const std::string& tag, const P& plugin) {
+    ptree& element = parent.add(tag, "");
+    element.put("<xmlattr>.type", plugin.type());
+    ConfigWriter writer(element);
+    plugin.save(writer);
+}
+
+std::string particleRows(const System& sys) {
+    std::string out = "\n";
+    out.reserve(sys.size() * 180);
+    for (std::size_t i = 0; i < sys.size(); ++i) {
+        const Particle& p = sys.particles[i];
+        out += std::to_string(i) + ' ' + std::to_string(p.species);
+        for (int a = 0; a < 3; ++a) out += ' ' + formatDouble(p.r[a]);
+        for (int a = 0; a < 3; ++a) out += ' ' + formatDouble(p.v[a]);
+        out += ' ' + formatDouble(p.t) + ' ' + std::to_string(p.count) + '\n';
+    }
+    return out;
+}
+
+std::string eventRows(const System& sys) {
+    std::string out = "\n";
+    for (std::size_t i = 0; i < sys.pendingEvents.size(); ++i) {
+        const PendingEvent& e = sys.pendingEvents[i];
+        out += std::to_string(i) + ' ' + (e.kind == PendingEvent::None ? std::string("inf") : formatDouble(e.time)) + ' ' +
+               std::to_string(int(e.kind)) + ' ' + std::to_string(e.partner) + ' ' + std::to_string(e.partnerCount) + '\n';
+    }
+    return out;
+}
+
+}  // namespace
+
+ptree stateToTree(const System& sys) {
+    ptree tree;
+    ptree& root = tree.add("Ricochet", "");
+    root.put("<xmlattr>.version", kFormatVersion);
+
+    ptree& clock = root.add("Clock", "");
+    clock.put("<xmlattr>.time_origin", formatDouble(sys.timeOrigin));
+    clock.put("<xmlattr>.now", formatDouble(sys.now));
+    clock.put("<xmlattr>.collisions", sys.collisions);
+    clock.put("<xmlattr>.events", sys.events);
+
+    std::ostringstream rng;
+    rng << sys.rng;
+    ptree& random = root.add("Random", rng.str());
+    random.put("<xmlattr>.seed", sys.seed);
+    random.put("<xmlattr>.engine", "mt19937_64");
+
+    ptree& speciesList = root.add("SpeciesList", "");
+    for (std::size_t k = 0; k < sys.species.size(); ++k) {
+        ptree& s = speciesList.add("Species", "");
+        s.put("<xmlattr>.id", k);
+        s.put("<xmlattr>.name", sys.species[k].name);
+        s.put("<xmlattr>.mass", formatDouble(sys.species[k].mass));
+        s.put("<xmlattr>.diameter", formatDouble(sys.species[k].diameter));
+    }
+
+    savePlugin(root, "Boundary", *sys.boundary);
+    savePlugin(root, "Dynamics", *sys.dynamics);
+    savePlugin(root, "Interaction", *sys.interaction);
+    savePlugin(root, "Neighbourhood", *sys.neighbourhood);
+    if (!sys.pendingEvents.empty()) sys.neighbourhood->saveParticleState(root.back().second);
+    ptree& systemEvents = root.add("SystemEvents", "");
+    for (const auto& e : sys.systemEvents) savePlugin(systemEvents, "SystemEvent", *e);
+    ptree& outputs = root.add("Outputs", "");
+    for (const auto& o : sys.outputs) savePlugin(outputs, "Output", *o);
+
+    ptree& particles = root.add("Particles", particleRows(sys));
+    particles.put("<xmlattr>.count", sys.size());
+    particles.put("<xmlattr>.columns", join(kParticleColumns, " "));
+    if (!sys.pendingEvents.empty()) {
+        ptree& events = root.add("Events", eventRows(sys));
+        events.put("<xmlattr>.columns", join(kEventColumns, " "));
+    }
+    return tree;
+}
+
+void saveState(const System& system, const std::string& path) { writeAtomically(path, formatXml(stateToTree(system))); }
+
+}  // namespace ricochet

@@ -1,0 +1,96 @@
+#include "ricochet/text_util.hpp"
+
+#include "ricochet/errors.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace ricochet {
+
+std::string formatDouble(double x) {
+    // Shortest representation that round-trips (C++17 to_chars), e.g. "0.1" rather than "0.10000000000000001".
+    char buffer[64];
+    if (x == std::floor(x) && std::fabs(x) < 1e15 && !(x == 0 && std::signbit(x))) {
+        std::snprintf(buffer, sizeof buffer, "%.0f", x);  // integers read better without an exponent
+        return buffer;
+    }
+    auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
+    return std::string(buffer, result.ptr);
+}
+
+double parseDouble(std::string_view text, const std::string& what) {
+    std::string s(text);
+    const char* begin = s.c_str();
+    while (*begin == ' ') ++begin;
+    char* end = nullptr;
+    errno = 0;
+    double x = std::strtod(begin, &end);
+    while (end && *end == ' ') ++end;
+    if (end == begin || *end != '\0')
+        throw InputError(what + ": '" + s + "' is not a number");
+    if (!std::isfinite(x)) throw InputError(what + ": '" + s + "' is not a finite number");
+    return x;
+}
+
+long long parseInteger(std::string_view text, const std::string& what) {
+    std::string s(text);
+    const char* begin = s.c_str();
+    while (*begin == ' ') ++begin;
+    char* end = nullptr;
+    errno = 0;
+    long long x = std::strtoll(begin, &end, 10);
+    while (end && *end == ' ') ++end;
+    if (end == begin || *end != '\0' || errno == ERANGE)
+        throw InputError(what + ": '" + s + "' is not an integer");
+    return x;
+}
+
+std::vector<std::string> split(std::string_view text, char sep) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    while (true) {
+        std::size_t pos = text.find(sep, start);
+        out.emplace_back(text.substr(start, pos == std::string_view::npos ? std::string_view::npos : pos - start));
+        if (pos == std::string_view::npos) break;
+        start = pos + 1;
+    }
+    return out;
+}
+
+std::size_t editDistance(std::string_view a, std::string_view b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            std::size_t up = row[j];
+            bool same = std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+            diagonal = up;
+        }
+    }
+    return row[b.size()];
+}
+
+std::string nearest(const std::string& name, const std::vector<std::string>& candidates) {
+    std::string best;
+    std::size_t bestDistance = SIZE_MAX;
+    for (const auto& c : candidates) {
+        std::size_t d = editDistance(name, c);
+        if (d < bestDistance) bestDistance = d, best = c;
+    }
+    return best;
+}
+
+std::string join(const std::vector<std::string>& parts, const std::string& sep) {
+    std::string out;
+    for (std::size_t k = 0; k < parts.size(); ++k) out += (k ? sep : "") + parts[k];
+    return out;
+}
+
+}  // namespace ricochet

@@ -1,0 +1,10 @@
+# Built-in plugins. An OBJECT library, so each plugin's self-registration object is linked in (a static
+# archive would let the linker drop it). Adding a plugin = adding its source file here.
+add_library(ricochet_plugins OBJECT
+  boundary/periodic.cpp
+  dynamics/newtonian.cpp
+  interaction/hard_sphere.cpp
+  neighbourhood/cell_list.cpp
+  output/thermo.cpp)
+target_link_libraries(ricochet_plugins PUBLIC ricochet_core)
+set_target_properties(ricochet_plugins PROPERTIES POSITION_INDEPENDENT_CODE ON)

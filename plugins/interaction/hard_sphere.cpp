@@ -1,0 +1,116 @@
+// Interaction "HardSphere": hard spheres with a constant coefficient of restitution alpha; additive
+// diameters sigma_ij = (sigma_i + sigma_j)/2 for mixtures.
+//
+// Event detection is the numerically stable form of Bannerman et al., Comput. Part. Mech. 1, 191 (2014):
+// an overlapping, approaching pair collides now; an overlapping, receding pair has no event; otherwise the
+// cancellation-free root. Prediction and execution apply images through Boundary::applyImage, so both see
+// the same rounding and cannot disagree about whether a pair approaches.
+#include "ricochet/registry.hpp"
+#include "ricochet/system.hpp"
+
+#include <cmath>
+
+namespace ricochet {
+
+class HardSphere : public Interaction {
+public:
+    static const PluginSchema& describe() {
+        static const PluginSchema schema =
+            PluginSchema("Interaction", "HardSphere", "Hard spheres with constant coefficient of restitution.")
+                .real("alpha", "1", "", "normal coefficient of restitution (1 = elastic)", 0, 1);
+        return schema;
+    }
+
+    HardSphere(const Config& config, System& system) : sys_(system), alpha_(config.real("alpha")) {
+        const std::size_t n = sys_.species.size();
+        sigma2_.resize(n * n);
+        for (std::size_t a = 0; a < n; ++a)
+            for (std::size_t b = 0; b < n; ++b) {
+                double s = 0.5 * (sys_.species[a].diameter + sys_.species[b].diameter);
+                sigma2_[a * n + b] = s * s;
+            }
+        monodisperse_ = n == 1;
+    }
+
+    const PluginSchema& schema() const override { return describe(); }
+    void save(ConfigWriter& out) const override { out.set("alpha", alpha_); }
+    double range() const override { return sys_.maxDiameter(); }
+
+    PairEvent predict(std::uint32_t i, const Candidates& c, double now) const override {
+        return monodisperse_ ? predictImpl<true>(i, c, now) : predictImpl<false>(i, c, now);
+    }
+
+    bool collide(std::uint32_t i, std::uint32_t j, double now, CollisionRecord& rec) override {
+        Particle& a = sys_.particles[i];
+        Particle& b = sys_.particles[j];
+        a.streamTo(now);
+        b.streamTo(now);
+        Vec3 dr = a.r - b.r;
+        Vec3 dv = a.v - b.v;
+        sys_.boundary->minimumImage(dr, dv, now);
+        const double rv = dr.dot(dv);
+        if (!(rv < 0)) return false;  // receding within round-off: no collision
+        const double mi = sys_.species[a.species].mass, mj = sys_.species[b.species].mass;
+        const double mu = mi * mj / (mi + mj);
+        const double r2 = dr.squaredNorm();
+        rec.time = now;
+        rec.i = i;
+        rec.j = j;
+        rec.rij = dr;
+        rec.viBefore = a.v;
+        rec.vjBefore = b.v;
+        rec.impulse = (-mu * (1 + alpha_) * rv / r2) * dr;
+        a.v += rec.impulse / mi;
+        b.v -= rec.impulse / mj;
+        rec.viAfter = a.v;
+        rec.vjAfter = b.v;
+        rec.normalSpeed2 = rv * rv / r2;
+        rec.energyLoss = 0.5 * mu * (1 - alpha_ * alpha_) * rec.normalSpeed2;
+        return true;
+    }
+
+private:
+    template <bool Monodisperse>
+    PairEvent predictImpl(std::uint32_t i, const Candidates& c, double now) const {
+        const Particle* particles = sys_.particles.data();
+        const Particle& pi = particles[i];
+        const Boundary& box = *sys_.boundary;
+        const double offset = box.slidingVelocity() != 0 ? box.offset(now) : 0.0;
+        const std::size_t nSpecies = sys_.species.size();
+        const double* sigma2Row = sigma2_.data() + (Monodisperse ? 0 : pi.species * nSpecies);
+        PairEvent best;
+        const std::size_t n = c.ids.size();
+        for (std::size_t k = 0; k < n; ++k) {
+            const std::uint32_t j = c.ids[k];
+            const Particle& pj = particles[j];
+            Vec3 dr = pi.r - pj.positionAt(now);
+            Vec3 dv = pi.v - pj.v;
+            const std::uint8_t image = c.images[k];
+            if (image != ImageCode::kPrimary)
+                box.applyImage(dr, dv, ImageCode::nx(image), ImageCode::ny(image), ImageCode::nz(image), offset);
+            const double rv = dr.dot(dv);
+            if (!(rv < 0)) continue;  // receding or at rest relative to each other
+            const double sigma2 = Monodisperse ? sigma2Row[0] : sigma2Row[pj.species];
+            const double gap = dr.squaredNorm() - sigma2;
+            double dt = 0;
+            if (gap > 0) {
+                const double v2 = dv.squaredNorm();
+                const double discriminant = rv * rv - v2 * gap;
+                if (discriminant < 0) continue;  // they miss
+                dt = gap / (-rv + std::sqrt(discriminant));
+            }
+            const double t = now + dt;
+            if (t < best.time || (t == best.time && j < best.partner)) best = {t, j};
+        }
+        return best;
+    }
+
+    System& sys_;
+    double alpha_;
+    std::vector<double> sigma2_;
+    bool monodisperse_ = true;
+};
+
+RICOCHET_REGISTER_PLUGIN(Interaction, HardSphere)
+
+}  // namespace ricochet

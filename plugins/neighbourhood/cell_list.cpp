@@ -1,0 +1,179 @@
+// Neighbourhood "CellList": a grid of cells at least one interaction range wide; each particle sees the 27
+// cells around its own. Leaving a cell is an event of the particle (lazy: only the particle that crosses
+// is streamed). Cell membership is saved with a live state so a continuation is exact.
+#include "ricochet/registry.hpp"
+#include "ricochet/system.hpp"
+#include "ricochet/text_util.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace ricochet {
+
+class CellList : public Neighbourhood {
+public:
+    static const PluginSchema& describe() {
+        static const PluginSchema schema =
+            PluginSchema("Neighbourhood", "CellList", "Cell lists; cell crossings are particle events.")
+                .real("min_cell_width", "0", "sigma",
+                      "lower bound on the cell width (0: the interaction range, the largest diameter)", 0);
+        return schema;
+    }
+
+    CellList(const Config& config, System& system) : sys_(system), minWidth_(config.real("min_cell_width")) {}
+
+    const PluginSchema& schema() const override { return describe(); }
+    void save(ConfigWriter& out) const override { out.set("min_cell_width", minWidth_); }
+
+    void build() override {
+        const Vec3& L = sys_.boundary->length();
+        if (sys_.boundary->slidingVelocity() != 0)
+            throw InputError("CellList: sliding (Lees-Edwards) images are not supported by this neighbourhood yet");
+        // Very dilute systems would need an enormous grid: keep it at no more than ~2 cells per particle.
+        const double sparse = std::cbrt(sys_.volume() / (2.0 * double(sys_.size())));
+        const double width = std::max({sys_.interaction->range(), minWidth_, sparse});
+        for (int a = 0; a < 3; ++a) {
+            n_[a] = int(std::floor(L[a] / width));
+            if (n_[a] < 3)
+                throw InputError("CellList: the box is too small: L_" + std::string(1, "xyz"[a]) + " = " +
+                                 formatDouble(L[a]) + " holds " + std::to_string(n_[a]) + " cells of width " +
+                                 formatDouble(width) + " (at least 3 are needed, i.e. L >= 3 sigma_max); use more particles");
+            width_[a] = L[a] / n_[a];
+        }
+        const std::size_t cells = std::size_t(n_[0]) * n_[1] * n_[2];
+        head_.assign(cells, -1);
+        next_.assign(sys_.size(), -1);
+        prev_.assign(sys_.size(), -1);
+        cell_.assign(sys_.size(), 0);
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) {
+            std::uint32_t c = loaded_.empty() ? cellOfPosition(sys_.particles[i].r) : loaded_[i];
+            if (c >= cells) throw InputError("CellList: saved cell " + std::to_string(c) + " of particle " + std::to_string(i) + " is outside the grid");
+            insert(i, c);
+        }
+        loaded_.clear();
+    }
+
+    void gather(std::uint32_t i, double, Candidates& out) const override {
+        int k[3];
+        coords(cell_[i], k);
+        for (int dz = -1; dz <= 1; ++dz) {
+            int z = k[2] + dz, nz = 0;
+            wrapIndex(z, nz, n_[2]);
+            for (int dy = -1; dy <= 1; ++dy) {
+                int y = k[1] + dy, ny = 0;
+                wrapIndex(y, ny, n_[1]);
+                for (int dx = -1; dx <= 1; ++dx) {
+                    int x = k[0] + dx, nx = 0;
+                    wrapIndex(x, nx, n_[0]);
+                    const std::uint8_t image = ImageCode::pack(nx, ny, nz);
+                    for (std::int32_t j = head_[index(x, y, z)]; j != -1; j = next_[j])
+                        if (std::uint32_t(j) != i) out.add(std::uint32_t(j), image);
+                }
+            }
+        }
+    }
+
+    double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {
+        const Particle& p = sys_.particles[i];
+        int k[3];
+        coords(cell_[i], k);
+        double best = INFINITY;
+        for (int a = 0; a < 3; ++a) {
+            const double v = p.v[a];
+            if (v == 0) continue;
+            const double face = v > 0 ? (k[a] + 1 == n_[a] ? sys_.boundary->length()[a] : (k[a] + 1) * width_[a])
+                                      : k[a] * width_[a];
+            double dt = (face - p.r[a]) / v;
+            double t = std::max(p.t + (dt > 0 ? dt : 0.0), now);  // already past the face: cross now
+            if (t < best) {
+                best = t;
+                data = std::uint32_t(2 * a + (v > 0 ? 1 : 0));
+            }
+        }
+        return best;
+    }
+
+    bool execute(std::uint32_t i, std::uint32_t data, double now) override {
+        Particle& p = sys_.particles[i];
+        p.streamTo(now);
+        const int axis = int(data / 2);
+        const int direction = data % 2 ? 1 : -1;
+        int k[3];
+        coords(cell_[i], k);
+        k[axis] += direction;
+        if (k[axis] == n_[axis]) {
+            k[axis] = 0;
+            sys_.boundary->wrap(p, axis, +1, now);
+        } else if (k[axis] < 0) {
+            k[axis] = n_[axis] - 1;
+            sys_.boundary->wrap(p, axis, -1, now);
+        }
+        remove(i);
+        insert(i, std::uint32_t(index(k[0], k[1], k[2])));
+        return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
+    }
+
+    void saveParticleState(ptree& element) const override {
+        std::string text = "\n";
+        for (std::size_t i = 0; i < cell_.size(); ++i) text += std::to_string(cell_[i]) + ((i + 1) % 16 ? " " : "\n");
+        element.add("Cells", text + "\n");
+    }
+
+    void loadParticleState(const ptree& element, const std::string& where) override {
+        auto cells = element.get_child_optional("Cells");
+        if (!cells) throw InputError(where + ": a state with <Events> needs <Cells> (cell of each particle)");
+        std::istringstream in(cells->get_value<std::string>());
+        loaded_.clear();
+        long long c;
+        while (in >> c) {
+            if (c < 0) throw InputError(where + "<Cells>: negative cell index");
+            loaded_.push_back(std::uint32_t(c));
+        }
+        if (!in.eof() || loaded_.size() != sys_.size())
+            throw InputError(where + "<Cells>: expected " + std::to_string(sys_.size()) + " cell indices, read " + std::to_string(loaded_.size()));
+    }
+
+    void forgetParticleState() override { loaded_.clear(); }
+
+private:
+    static void wrapIndex(int& k, int& image, int n) {
+        if (k < 0) k += n, image = -1;
+        else if (k >= n) k -= n, image = 1;
+    }
+    int index(int x, int y, int z) const { return x + n_[0] * (y + n_[1] * z); }
+    void coords(std::uint32_t c, int k[3]) const {
+        k[0] = int(c % std::uint32_t(n_[0]));
+        c /= std::uint32_t(n_[0]);
+        k[1] = int(c % std::uint32_t(n_[1]));
+        k[2] = int(c / std::uint32_t(n_[1]));
+    }
+    std::uint32_t cellOfPosition(const Vec3& r) const {
+        int k[3];
+        for (int a = 0; a < 3; ++a) k[a] = std::clamp(int(std::floor(r[a] / width_[a])), 0, n_[a] - 1);
+        return std::uint32_t(index(k[0], k[1], k[2]));
+    }
+    void insert(std::uint32_t i, std::uint32_t c) {
+        cell_[i] = c;
+        prev_[i] = -1;
+        next_[i] = head_[c];
+        if (head_[c] != -1) prev_[head_[c]] = std::int32_t(i);
+        head_[c] = std::int32_t(i);
+    }
+    void remove(std::uint32_t i) {
+        if (prev_[i] != -1) next_[prev_[i]] = next_[i];
+        else head_[cell_[i]] = next_[i];
+        if (next_[i] != -1) prev_[next_[i]] = prev_[i];
+    }
+
+    System& sys_;
+    double minWidth_;
+    int n_[3] = {0, 0, 0};
+    double width_[3] = {1, 1, 1};
+    std::vector<std::int32_t> head_, next_, prev_;
+    std::vector<std::uint32_t> cell_;
+    std::vector<std::uint32_t> loaded_;
+};
+
+RICOCHET_REGISTER_PLUGIN(Neighbourhood, CellList)
+
+}  // namespace ricochet
