@@ -1,1 +1,31 @@
+# Tests in tiers: unit (fast, Boost.Test), cli (the command-line programs end to end), physics
+# validation (label `validation`, statistical tolerances that can fail). `ctest -L <label>` runs one tier.
+find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 
+# Unit tests: every tests/unit/*.cpp is one Boost.Test suite in one executable.
+file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(unit_tests ${UNIT_SOURCES} support/unit_main.cpp support/test_support.cpp)
+target_link_libraries(unit_tests PRIVATE ricochet_plugins ricochet_core Boost::unit_test_framework)
+target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${PROJECT_SOURCE_DIR}/apps/ricochet)
+target_sources(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/ricochet/generate.cpp)
+add_test(NAME unit COMMAND unit_tests --log_level=test_suite --report_level=short)
+set_tests_properties(unit PROPERTIES LABELS "unit")
+
+# Physics validation: one executable, one ctest per suite so they run in parallel and can be picked.
+file(GLOB PHYSICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.cpp)
+add_executable(physics_tests ${PHYSICS_SOURCES} support/physics_main.cpp support/test_support.cpp ${PROJECT_SOURCE_DIR}/apps/ricochet/generate.cpp)
+target_link_libraries(physics_tests PRIVATE ricochet_plugins ricochet_core Boost::unit_test_framework)
+target_include_directories(physics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${PROJECT_SOURCE_DIR}/apps/ricochet)
+foreach(src ${PHYSICS_SOURCES})
+  get_filename_component(suite ${src} NAME_WE)
+  add_test(NAME physics.${suite} COMMAND physics_tests --run_test=${suite} --log_level=test_suite)
+  set_tests_properties(physics.${suite} PROPERTIES LABELS "validation")
+endforeach()
+
+# Command-line tests: shell scripts run against the built program.
+file(GLOB CLI_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${CLI_SCRIPTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:ricochet> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${name} PROPERTIES LABELS "cli")
+endforeach()

@@ -1,0 +1,23 @@
+#pragma once
+// Helpers shared by the unit and physics tests.
+#include "generate.hpp"
+#include "ricochet/scheduler.hpp"
+#include "ricochet/state_file.hpp"
+#include "ricochet/system.hpp"
+
+#include <memory>
+#include <string>
+
+namespace ricochet::test {
+
+/// FCC start with the default plugins (Periodic, Newtonian, HardSphere, CellList, Thermo).
+std::unique_ptr<System> lattice(int nx, int ny, int nz, double density, double alpha = 1.0, std::uint64_t seed = 1);
+/// Smallest pair distance minus the contact distance (negative = overlap), by brute force over all pairs,
+/// with particles streamed (virtually) to the current time.
+double minimumGap(const System& system);
+/// Total kinetic energy at the current time.
+double kineticEnergy(const System& system);
+/// A fresh temporary directory for a test.
+std::string temporaryDirectory(const std::string& name);
+
+}  // namespace ricochet::test
