@@ -1,0 +1,123 @@
+// ricochet_bench: times the event loop on an FCC start built in memory.
+//
+//   ricochet_bench [--cells N | --cells NX,NY,NZ] [--density n] [--phi packing_fraction]
+//                  [--collisions C] [--equilibrate E] [--per-particle] [--order shuffled|lattice]
+//                  [--no-output] [--repeat R] [--seed S]
+//
+// The state is 4*NX*NY*NZ particles on an FCC lattice (apps/ricochet/generate.hpp). It is equilibrated for
+// E collisions (default 5 per particle), then a fresh Scheduler runs C collisions (default 20 per particle,
+// or as given; with --per-particle both are multiplied by N) R times; each timed run is printed and the
+// best is summarised. Peak memory is VmHWM from /proc/self/status.
+//
+// --order shuffled (default) gives the particles random ids before the start, which is what ids look like
+// after a long run (particles diffuse, ids do not); --order lattice keeps the lattice order, in which
+// neighbours have neighbouring ids (an optimistic, cache-friendly case).
+#include "generate.hpp"
+
+#include "ricochet/results.hpp"
+#include "ricochet/scheduler.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <string>
+
+using namespace ricochet;
+
+namespace {
+
+long statusKiB(const char* key) {
+    std::ifstream in("/proc/self/status");
+    std::string line;
+    const std::string prefix = std::string(key) + ":";
+    while (std::getline(in, line))
+        if (line.compare(0, prefix.size(), prefix) == 0) return std::atol(line.c_str() + prefix.size());
+    return -1;
+}
+
+[[noreturn]] void usage(int status) {
+    std::fprintf(status ? stderr : stdout,
+                 "usage: ricochet_bench [--cells N|NX,NY,NZ] [--density n | --phi f] [--collisions C]\n"
+                 "                      [--equilibrate E] [--per-particle] [--order shuffled|lattice]\n"
+                 "                      [--no-output] [--repeat R] [--seed S]\n");
+    std::exit(status);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    LatticeSpec spec;
+    spec.cells = {20, 20, 20};
+    spec.density = 0.45 * 6 / M_PI;  // packing fraction 0.45
+    double collisions = -1, equilibrate = -1;
+    bool perParticle = false, shuffled = true, outputs = true;
+    int repeat = 1;
+    for (int k = 1; k < argc; ++k) {
+        std::string a = argv[k];
+        auto value = [&]() -> std::string {
+            if (k + 1 >= argc) usage(2);
+            return argv[++k];
+        };
+        if (a == "--help" || a == "-h") usage(0);
+        else if (a == "--cells") {
+            std::string v = value();
+            int x, y, z;
+            if (std::sscanf(v.c_str(), "%d,%d,%d", &x, &y, &z) == 3) spec.cells = {x, y, z};
+            else spec.cells = {std::atoi(v.c_str()), std::atoi(v.c_str()), std::atoi(v.c_str())};
+        } else if (a == "--density") spec.density = std::atof(value().c_str());
+        else if (a == "--phi") spec.density = std::atof(value().c_str()) * 6 / M_PI;
+        else if (a == "--collisions") collisions = std::atof(value().c_str());
+        else if (a == "--equilibrate") equilibrate = std::atof(value().c_str());
+        else if (a == "--per-particle") perParticle = true;
+        else if (a == "--order") {
+            std::string v = value();
+            if (v == "shuffled") shuffled = true;
+            else if (v == "lattice") shuffled = false;
+            else usage(2);
+        } else if (a == "--no-output") outputs = false;
+        else if (a == "--repeat") repeat = std::max(1, std::atoi(value().c_str()));
+        else if (a == "--seed") spec.seed = std::strtoull(value().c_str(), nullptr, 10);
+        else usage(2);
+    }
+
+    auto system = makeLatticeState(spec);
+    System& sys = *system;
+    const double n = double(sys.size());
+    if (collisions < 0) collisions = perParticle ? 20 : 20 * n;
+    else if (perParticle) collisions *= n;
+    if (equilibrate < 0) equilibrate = perParticle ? 5 : 5 * n;
+    else if (perParticle) equilibrate *= n;
+    if (shuffled) std::shuffle(sys.particles.begin(), sys.particles.end(), sys.rng);
+    if (!outputs) sys.outputs.clear();
+
+    std::printf("# N = %zu, n sigma^3 = %.6g (phi = %.4g), order %s, outputs %s\n", sys.size(), sys.numberDensity(),
+                sys.numberDensity() * M_PI / 6, shuffled ? "shuffled" : "lattice", outputs ? "Thermo" : "none");
+    {
+        Scheduler warm(sys);
+        StopCondition stop;
+        stop.collisions = std::uint64_t(equilibrate);
+        warm.run(stop);
+        std::printf("# equilibrated %llu collisions in %.3g s\n", (unsigned long long)warm.runCollisions(), warm.wallSeconds());
+    }
+    double best = 0, bestEvents = 0;
+    for (int r = 0; r < repeat; ++r) {
+        Scheduler scheduler(sys);
+        StopCondition stop;
+        stop.collisions = std::uint64_t(collisions);
+        scheduler.run(stop);
+        const double rate = double(scheduler.runCollisions()) / scheduler.wallSeconds();
+        const double events = double(scheduler.runEvents()) / double(scheduler.runCollisions());
+        std::printf("run %d: %llu collisions in %.3f s: %.4g Mcoll/s, %.4g ns/collision, %.4g events/collision\n", r + 1,
+                    (unsigned long long)scheduler.runCollisions(), scheduler.wallSeconds(), rate / 1e6, 1e9 / rate, events);
+        if (rate > best) best = rate, bestEvents = events;
+    }
+    const long hwm = statusKiB("VmHWM");
+    std::printf("RESULT N=%zu phi=%.4g collisions_per_s=%.4g ns_per_collision=%.4g events_per_collision=%.4g "
+                "peak_kib=%ld bytes_per_particle=%.1f\n",
+                sys.size(), sys.numberDensity() * M_PI / 6, best, 1e9 / best, bestEvents, hwm, hwm * 1024.0 / n);
+    return 0;
+}
