@@ -5,6 +5,9 @@ add_library(ricochet_plugins OBJECT
   dynamics/newtonian.cpp
   interaction/hard_sphere.cpp
   neighbourhood/cell_list.cpp
-  output/thermo.cpp)
+  boundary/lees_edwards.cpp
+  dynamics/sllod.cpp
+  output/thermo.cpp
+  output/shear.cpp)
 target_link_libraries(ricochet_plugins PUBLIC ricochet_core)
 set_target_properties(ricochet_plugins PROPERTIES POSITION_INDEPENDENT_CODE ON)

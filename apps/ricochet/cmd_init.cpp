@@ -45,6 +45,8 @@ int init(const std::vector<std::string>& args) {
         ("cells", po::value<std::string>()->default_value("7,7,7"), "FCC unit cells NX,NY,NZ (N = 4 NX NY NZ)")
         ("density", po::value<double>()->default_value(0.5), "number density n sigma^3 (sets the box)")
         ("alpha", po::value<double>()->default_value(1.0), "coefficient of restitution in [0, 1]")
+        ("shear-rate", po::value<double>()->default_value(0.0),
+         "strain rate > 0: Lees-Edwards boundary (flow x, gradient y), SLLOD dynamics, Shear output")
         ("temperature", po::value<double>()->default_value(1.0), "initial temperature kT")
         ("mass", po::value<double>()->default_value(1.0), "particle mass")
         ("diameter", po::value<double>()->default_value(1.0), "particle diameter sigma")
@@ -61,6 +63,7 @@ int init(const std::vector<std::string>& args) {
         spec.density = vm["density"].as<double>();
         spec.alpha = vm["alpha"].as<double>();
         spec.temperature = vm["temperature"].as<double>();
+        spec.shearRate = vm["shear-rate"].as<double>();
         spec.seed = vm["seed"].as<std::uint64_t>();
         if (vm.count("species")) spec.species = parseSpecies(vm["species"].as<std::string>());
         else spec.species = {{Species{"A", vm["mass"].as<double>(), vm["diameter"].as<double>()}, 1.0}};

@@ -42,6 +42,7 @@ std::unique_ptr<System> makeLatticeState(const LatticeSpec& spec) {
     if (!(spec.density > 0)) throw InputError("--density " + formatDouble(spec.density) + ": must be positive");
     if (!(spec.temperature > 0)) throw InputError("--temperature " + formatDouble(spec.temperature) + ": must be positive");
     if (!(spec.alpha >= 0 && spec.alpha <= 1)) throw InputError("--alpha " + formatDouble(spec.alpha) + ": must be in [0, 1]");
+    if (!(spec.shearRate >= 0)) throw InputError("--shear-rate " + formatDouble(spec.shearRate) + ": must be >= 0");
 
     auto system = std::make_unique<System>();
     System& sys = *system;
@@ -86,11 +87,21 @@ std::unique_ptr<System> makeLatticeState(const LatticeSpec& spec) {
                 }
     thermalise(sys, spec.temperature);
 
-    addPlugin(sys, "Boundary", "Periodic", {{"lx", formatDouble(L.x())}, {"ly", formatDouble(L.y())}, {"lz", formatDouble(L.z())}});
-    addPlugin(sys, "Dynamics", "Newtonian", {});
+    const std::vector<std::pair<std::string, std::string>> box{
+        {"lx", formatDouble(L.x())}, {"ly", formatDouble(L.y())}, {"lz", formatDouble(L.z())}};
+    if (spec.shearRate > 0) {
+        for (auto& p : sys.particles) p.v.x() += spec.shearRate * (p.r.y() - 0.5 * L.y());
+        auto sheared = box;
+        sheared.push_back({"shear_rate", formatDouble(spec.shearRate)});
+        addPlugin(sys, "Boundary", "LeesEdwards", sheared);
+        addPlugin(sys, "Dynamics", "SLLOD", {});
+    } else {
+        addPlugin(sys, "Boundary", "Periodic", box);
+        addPlugin(sys, "Dynamics", "Newtonian", {});
+    }
     addPlugin(sys, "Interaction", "HardSphere", {{"alpha", formatDouble(spec.alpha)}});
     addPlugin(sys, "Neighbourhood", "CellList", {});
-    addPlugin(sys, "Output", "Thermo", {});
+    addPlugin(sys, "Output", spec.shearRate > 0 ? "Shear" : "Thermo", {});
     return system;
 }
 

@@ -19,12 +19,14 @@ struct LatticeSpec {
     double density = 0.5;
     double temperature = 1;
     double alpha = 1;
+    double shearRate = 0;  ///< > 0: Lees-Edwards boundary, SLLOD dynamics and the Shear output
     std::uint64_t seed = 1;
     std::vector<SpeciesFraction> species{{Species{"A", 1, 1}, 1}};
 };
 
 /// FCC lattice of 4 * cells particles; the box follows from the density. Velocities are Maxwell-Boltzmann,
-/// shifted to zero total momentum and rescaled to the exact temperature. Throws InputError on bad values.
+/// shifted to zero total momentum and rescaled to the exact temperature; under shear these are the peculiar
+/// velocities and the streaming profile gamma_dot (y - L_y/2) is added. Throws InputError on bad values.
 std::unique_ptr<System> makeLatticeState(const LatticeSpec& spec);
 
 /// Adds a plugin of `kind` with attributes given as name/value pairs, through the registry.

@@ -18,6 +18,7 @@ public:
     void closeBlock();
     void clear();
     std::size_t blocks() const { return blocks_.size(); }
+    const std::vector<std::vector<double>>& blockSums() const { return blocks_; }
     std::vector<double> totals() const;
 
     struct Estimate {

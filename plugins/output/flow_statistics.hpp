@@ -1,0 +1,117 @@
+#pragma once
+// Time averages shared by the Thermo and Shear outputs: peculiar kinetic tensor (integrated exactly between
+// collisions through the dynamics), collisional virial, collisions, energy lost and free flights, kept per
+// block for error estimates. O(1) per collision; the kinetic tensor is recomputed from the particles once
+// per block so round-off cannot accumulate.
+#include "ricochet/block_average.hpp"
+#include "ricochet/system.hpp"
+
+#include <cmath>
+
+namespace ricochet {
+
+class FlowStatistics {
+public:
+    enum Sum : std::size_t {
+        kDuration = 0, kKinetic = 1, kVirial = 10, kCollisions = 19, kPath = 20, kFlights = 21, kEnergyLoss = 22,
+        kSums = 23
+    };
+
+    /// The quantities every flow output derives from one block (or the totals).
+    struct Averages {
+        double duration = 0, temperature = NAN, collisions = 0;
+        Mat3 kinetic = Mat3::Constant(NAN);  ///< time average of sum m V V
+        Mat3 pressure = Mat3::Constant(NAN); ///< kinetic + collisional, per volume
+        double meanFreeTime = NAN, meanFreePath = NAN, energyLossPerCollision = NAN, dissipationRate = NAN;
+    };
+
+    explicit FlowStatistics(System& system) : sys_(system) {}
+
+    void start(double now, std::uint64_t blockCollisions) {
+        blockSize_ = blockCollisions > 0 ? blockCollisions : 5 * sys_.size();
+        stats_.resize(kSums);
+        lastTime_ = now;
+        K_ = sys_.kineticTensor(now);
+        flightStart_.assign(sys_.size(), NAN);
+        inBlock_ = 0;
+    }
+
+    void rebase(double shift) {
+        lastTime_ -= shift;
+        for (double& t : flightStart_) t -= shift;
+    }
+
+    void advanceTo(double t) {
+        const double tau = t - lastTime_;
+        if (tau <= 0) return;
+        Mat3 integral = Mat3::Zero();
+        sys_.dynamics->advanceKinetic(K_, tau, integral);
+        for (int k = 0; k < 9; ++k) stats_[kKinetic + k] += integral.data()[k];
+        stats_[kDuration] += tau;
+        lastTime_ = t;
+    }
+
+    void collision(const CollisionRecord& c) {
+        advanceTo(c.time);
+        const Dynamics& dyn = *sys_.dynamics;
+        const Particle& pi = sys_.particles[c.i];
+        const Particle& pj = sys_.particles[c.j];
+        const double mi = sys_.species[pi.species].mass, mj = sys_.species[pj.species].mass;
+        const Vec3 Vi0 = dyn.peculiar(c.viBefore, pi.r), Vi1 = dyn.peculiar(c.viAfter, pi.r);
+        const Vec3 Vj0 = dyn.peculiar(c.vjBefore, pj.r), Vj1 = dyn.peculiar(c.vjAfter, pj.r);
+        K_ += mi * (Vi1 * Vi1.transpose() - Vi0 * Vi0.transpose()) + mj * (Vj1 * Vj1.transpose() - Vj0 * Vj0.transpose());
+        const Mat3 virial = c.rij * c.impulse.transpose();
+        for (int k = 0; k < 9; ++k) stats_[kVirial + k] += virial.data()[k];
+        stats_[kCollisions] += 1;
+        stats_[kEnergyLoss] += c.energyLoss;
+        endFlight(c.i, Vi0, c.time);
+        endFlight(c.j, Vj0, c.time);
+        if (++inBlock_ >= blockSize_) {
+            stats_.closeBlock();
+            inBlock_ = 0;
+            K_ = sys_.kineticTensor(c.time);
+        }
+    }
+
+    void reset() { stats_.clear(); }
+    const BlockAverage& blocks() const { return stats_; }
+
+    Averages averages(const std::vector<double>& s) const {
+        Averages a;
+        a.duration = s[kDuration];
+        a.collisions = s[kCollisions];
+        if (!(a.duration > 0)) return a;
+        const double n = double(sys_.size()), volume = sys_.volume();
+        for (int k = 0; k < 9; ++k) {
+            a.kinetic.data()[k] = s[kKinetic + k] / a.duration;
+            a.pressure.data()[k] = (s[kKinetic + k] + s[kVirial + k]) / (a.duration * volume);
+        }
+        a.temperature = a.kinetic.trace() / (3 * n);
+        if (a.collisions > 0) {
+            a.meanFreeTime = a.duration * n / (2 * a.collisions);
+            a.energyLossPerCollision = s[kEnergyLoss] / a.collisions;
+        }
+        if (s[kFlights] > 0) a.meanFreePath = s[kPath] / s[kFlights];
+        a.dissipationRate = s[kEnergyLoss] / a.duration;
+        return a;
+    }
+
+private:
+    void endFlight(std::uint32_t i, const Vec3& V, double t) {
+        double& begin = flightStart_[i];
+        if (!std::isnan(begin)) {
+            stats_[kPath] += sys_.dynamics->flightLength(V, t - begin);
+            stats_[kFlights] += 1;
+        }
+        begin = t;
+    }
+
+    System& sys_;
+    std::uint64_t blockSize_ = 1, inBlock_ = 0;
+    BlockAverage stats_;
+    double lastTime_ = 0;
+    Mat3 K_ = Mat3::Zero();
+    std::vector<double> flightStart_;
+};
+
+}  // namespace ricochet

@@ -1,0 +1,129 @@
+// Output "Shear": the observables of sheared granular flow, all from peculiar velocities.
+// Viscosity is measured two ways, from the shear stress and from the energy dissipation rate; in a steady
+// state they are the same quantity. A run whose granular temperature drifts is reported as not steady and
+// its viscosities are withheld (e.g. elastic spheres under shear heat up without end).
+#include "flow_statistics.hpp"
+
+#include "ricochet/errors.hpp"
+#include "ricochet/registry.hpp"
+#include "ricochet/results.hpp"
+#include "ricochet/text_util.hpp"
+
+#include <cstdio>
+
+namespace ricochet {
+
+class Shear : public Output {
+public:
+    static const PluginSchema& describe() {
+        static const PluginSchema schema =
+            PluginSchema("Output", "Shear",
+                         "Sheared-flow observables: temperature, anisotropy, stress, two viscosities, normal stresses.")
+                .integer("block_collisions", "0", "collisions per averaging block (0: 5 per particle)", 0)
+                .real("steady_tolerance", "0.02", "",
+                      "largest relative temperature change between the run's halves still called steady", 0);
+        return schema;
+    }
+
+    Shear(const Config& config, System& system)
+        : sys_(system), block_(config.integer("block_collisions")), tolerance_(config.real("steady_tolerance")),
+          flow_(system) {
+        if (sys_.dynamics->shearRate() <= 0)
+            throw InputError(config.where() + ": the Shear output needs sheared dynamics (SLLOD with a LeesEdwards boundary)");
+    }
+
+    const PluginSchema& schema() const override { return describe(); }
+    void save(ConfigWriter& out) const override {
+        out.set("block_collisions", block_).set("steady_tolerance", tolerance_);
+    }
+    unsigned hooks() const override { return Collisions; }
+
+    void onRunStart(double now, const RunInfo&) override { flow_.start(now, std::uint64_t(block_)); }
+    void onRebase(double shift) override { flow_.rebase(shift); }
+    void onCollision(const CollisionRecord& c) override { flow_.collision(c); }
+    void onReset() override { flow_.reset(); }
+
+    void onRunEnd(double now, Results& results) override {
+        flow_.advanceTo(now);
+        const double g = sys_.dynamics->shearRate(), density = sys_.numberDensity(), volume = sys_.volume();
+        double totalMass = 0;
+        for (const auto& p : sys_.particles) totalMass += sys_.species[p.species].mass;
+        auto derive = [&](const std::vector<double>& s) {
+            const auto a = flow_.averages(s);
+            const Mat3& P = a.pressure;
+            const double p = P.trace() / 3;
+            const Vec3 v2 = a.kinetic.diagonal() / totalMass;
+            return std::vector<double>{
+                a.temperature, v2.x(), v2.y(), v2.z(), v2.y() / v2.x(), v2.z() / v2.x(), p,
+                p / (density * a.temperature), -P(0, 1) / g, a.dissipationRate / (g * g * volume),
+                -(P(0, 0) - P(1, 1)) / (2 * g), -(P(2, 2) - 0.5 * (P(0, 0) + P(1, 1))) / (2 * g), a.meanFreeTime,
+                a.meanFreePath, a.energyLossPerCollision, P(0, 0), P(0, 1), P(0, 2), P(1, 0), P(1, 1), P(1, 2),
+                P(2, 0), P(2, 1), P(2, 2)};
+        };
+        const auto e = flow_.blocks().estimate(derive);
+        const auto [drift, significant] = temperatureDrift(derive);
+        const bool steady = !(std::abs(drift) > tolerance_ && significant);
+
+        const char* scalars[] = {"temperature", nullptr, nullptr, nullptr, "v2_ratio_yx", "v2_ratio_zx", "pressure",
+                                 "compressibility_factor", "viscosity_stress", "viscosity_dissipation",
+                                 "normal_stress_in_plane", "normal_stress_out_of_plane", "mean_free_time",
+                                 "mean_free_path", "energy_loss_per_collision"};
+        for (int k = 0; k < 15; ++k) {
+            if (!scalars[k]) continue;
+            const bool rheology = k >= 8 && k <= 11;
+            results.scalar("Shear", scalars[k], steady || !rheology ? e.value[k] : NAN, steady || !rheology ? e.error[k] : NAN);
+        }
+        results.vector("Shear", "v2", {e.value[1], e.value[2], e.value[3]}, {e.error[1], e.error[2], e.error[3]});
+        Mat3 P, Perr;
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) P(a, b) = e.value[15 + 3 * a + b], Perr(a, b) = e.error[15 + 3 * a + b];
+        results.matrix("Shear", "pressure_tensor", P, Perr);
+        results.scalar("Shear", "shear_rate", g);
+        results.scalar("Shear", "steady_state", steady ? 1 : 0);
+        results.scalar("Shear", "temperature_drift", drift);
+        results.scalar("Shear", "blocks", double(flow_.blocks().blocks()));
+        if (!steady) {
+            char text[256];
+            std::snprintf(text, sizeof text,
+                          "no steady state: the granular temperature changed by %+.1f%% between the halves of the run; "
+                          "viscosities withheld (equilibrate longer, or alpha = 1 heats without end)", 100 * drift);
+            results.text("Shear", "warning", text);
+        }
+    }
+
+private:
+    /// Relative temperature change between the first and second half of the closed blocks, and whether it
+    /// exceeds four standard errors of the difference.
+    template <class Derive>
+    std::pair<double, bool> temperatureDrift(const Derive& derive) const {
+        const auto& blocks = flow_.blocks().blockSums();
+        const std::size_t n = blocks.size();
+        if (n < 8) return {0.0, false};
+        auto halfMean = [&](std::size_t from, std::size_t to, double& error) {
+            std::vector<double> sums(blocks[0].size(), 0.0), values;
+            for (std::size_t b = from; b < to; ++b) {
+                for (std::size_t k = 0; k < sums.size(); ++k) sums[k] += blocks[b][k];
+                values.push_back(derive(blocks[b])[0]);
+            }
+            double mean = 0, square = 0;
+            for (double v : values) mean += v;
+            mean /= double(values.size());
+            for (double v : values) square += (v - mean) * (v - mean);
+            error = std::sqrt(square / (double(values.size()) * double(values.size() - 1)));
+            return derive(sums)[0];
+        };
+        double e1 = 0, e2 = 0;
+        const double t1 = halfMean(0, n / 2, e1), t2 = halfMean(n / 2, n, e2);
+        const double drift = (t2 - t1) / (0.5 * (t1 + t2));
+        return {drift, std::abs(t2 - t1) > 4 * std::sqrt(e1 * e1 + e2 * e2)};
+    }
+
+    System& sys_;
+    long long block_;
+    double tolerance_;
+    FlowStatistics flow_;
+};
+
+RICOCHET_REGISTER_PLUGIN(Output, Shear)
+
+}  // namespace ricochet
