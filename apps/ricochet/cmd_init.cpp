@@ -52,6 +52,8 @@ int init(const std::vector<std::string>& args) {
         ("diameter", po::value<double>()->default_value(1.0), "particle diameter sigma")
         ("species", po::value<std::string>(), "mixture NAME:MASS:DIAMETER:FRACTION,... (replaces --mass/--diameter)")
         ("seed", po::value<std::uint64_t>()->default_value(1), "random seed (velocities, and any later randomness)")
+        ("add-output", po::value<std::vector<std::string>>()->composing(),
+         "add an output plugin TYPE[:name=value,...] besides the default one (repeatable)")
         ("output,o", po::value<std::string>()->required(), "state file to write (.xml.gz, or .xml uncompressed)");
     po::variables_map vm;
     if (auto status = parseOptions("init", "-o FILE [options]", options, {}, args, vm)) return *status;
@@ -68,6 +70,8 @@ int init(const std::vector<std::string>& args) {
         if (vm.count("species")) spec.species = parseSpecies(vm["species"].as<std::string>());
         else spec.species = {{Species{"A", vm["mass"].as<double>(), vm["diameter"].as<double>()}, 1.0}};
         system = makeLatticeState(spec);
+        if (vm.count("add-output"))
+            for (const auto& item : vm["add-output"].as<std::vector<std::string>>()) addPluginSpec(*system, "Output", item);
     } catch (const InputError& e) {
         std::fprintf(stderr, "ricochet init: %s\n", e.what());
         return kUsage;

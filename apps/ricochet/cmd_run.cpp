@@ -1,5 +1,6 @@
 // ricochet run: continue a state for a number of collisions or up to a simulated time.
 #include "commands.hpp"
+#include "generate.hpp"
 #include "options.hpp"
 
 #include "ricochet/errors.hpp"
@@ -71,6 +72,8 @@ int run(const std::vector<std::string>& args) {
         ("results,r", po::value<std::string>(), "results file (XML); default: <output or input>.results.xml")
         ("summary,s", po::value<std::string>(), "also write the results as flat JSON")
         ("seed", po::value<std::uint64_t>(), "reseed the random generator stored in the state")
+        ("add-output", po::value<std::vector<std::string>>()->composing(),
+         "add an output plugin TYPE[:name=value,...] (repeatable; saved with the state)")
         ("quiet,q", "no progress line");
     po::positional_options_description positional;
     positional.add("input", 1);
@@ -83,6 +86,8 @@ int run(const std::vector<std::string>& args) {
     const std::string input = vm["input"].as<std::string>();
     std::unique_ptr<System> system = loadState(input);
     if (vm.count("seed")) system->reseed(vm["seed"].as<std::uint64_t>());
+    if (vm.count("add-output"))
+        for (const auto& spec : vm["add-output"].as<std::vector<std::string>>()) addPluginSpec(*system, "Output", spec);
 
     StopCondition stop;
     if (vm.count("collisions")) stop.collisions = vm["collisions"].as<std::uint64_t>();

@@ -17,6 +17,23 @@ void addPlugin(System& system, const std::string& kind, const std::string& type,
     addPluginFromTree(system, kind, element, "init: ");
 }
 
+void addPluginSpec(System& system, const std::string& kind, const std::string& spec) {
+    const auto colon = spec.find(':');
+    const std::string type = spec.substr(0, colon);
+    std::vector<std::pair<std::string, std::string>> attributes;
+    if (colon != std::string::npos && colon + 1 < spec.size())
+        for (const auto& item : split(spec.substr(colon + 1), ',')) {
+            const auto eq = item.find('=');
+            if (eq == std::string::npos || eq == 0)
+                throw InputError("'" + spec + "': expected TYPE:name=value,name=value (at '" + item + "')");
+            attributes.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+        }
+    ptree element;
+    element.put("<xmlattr>.type", type);
+    for (const auto& [name, value] : attributes) element.put("<xmlattr>." + name, value);
+    addPluginFromTree(system, kind, element, "'" + spec + "': ");
+}
+
 void thermalise(System& sys, double temperature) {
     Vec3 momentum = Vec3::Zero();
     double totalMass = 0;

@@ -33,6 +33,9 @@ std::unique_ptr<System> makeLatticeState(const LatticeSpec& spec);
 void addPlugin(System& system, const std::string& kind, const std::string& type,
                const std::vector<std::pair<std::string, std::string>>& attributes);
 
+/// Parses "TYPE" or "TYPE:name=value,name=value" (the command-line form of a plugin) and adds it.
+void addPluginSpec(System& system, const std::string& kind, const std::string& spec);
+
 /// Sets every velocity so that total momentum is zero and sum m V^2 / (3N) = temperature exactly.
 void thermalise(System& system, double temperature);
 
