@@ -25,6 +25,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <time.h>
 
 using namespace ricochet;
 
@@ -37,6 +38,12 @@ long statusKiB(const char* key) {
     while (std::getline(in, line))
         if (line.compare(0, prefix.size(), prefix) == 0) return std::atol(line.c_str() + prefix.size());
     return -1;
+}
+
+double cpuSeconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 [[noreturn]] void usage(int status) {
@@ -103,21 +110,28 @@ int main(int argc, char** argv) {
         warm.run(stop);
         std::printf("# equilibrated %llu collisions in %.3g s\n", (unsigned long long)warm.runCollisions(), warm.wallSeconds());
     }
-    double best = 0, bestEvents = 0;
+    // Rates are per second of CPU time of this process (the machine may be shared: wall time counts the
+    // time other processes had the core); the wall-clock rate is printed alongside.
+    double best = 0, bestEvents = 0, bestWall = 0;
     for (int r = 0; r < repeat; ++r) {
         Scheduler scheduler(sys);
         StopCondition stop;
         stop.collisions = std::uint64_t(collisions);
+        const double cpu0 = cpuSeconds();
         scheduler.run(stop);
-        const double rate = double(scheduler.runCollisions()) / scheduler.wallSeconds();
+        const double cpu = cpuSeconds() - cpu0;
+        const double rate = double(scheduler.runCollisions()) / cpu;
+        const double wallRate = double(scheduler.runCollisions()) / scheduler.wallSeconds();
         const double events = double(scheduler.runEvents()) / double(scheduler.runCollisions());
-        std::printf("run %d: %llu collisions in %.3f s: %.4g Mcoll/s, %.4g ns/collision, %.4g events/collision\n", r + 1,
-                    (unsigned long long)scheduler.runCollisions(), scheduler.wallSeconds(), rate / 1e6, 1e9 / rate, events);
-        if (rate > best) best = rate, bestEvents = events;
+        std::printf("run %d: %llu collisions in %.3f s CPU (%.3f s wall): %.4g Mcoll/s (wall %.4g), %.4g ns/collision, "
+                    "%.4g events/collision\n",
+                    r + 1, (unsigned long long)scheduler.runCollisions(), cpu, scheduler.wallSeconds(), rate / 1e6,
+                    wallRate / 1e6, 1e9 / rate, events);
+        if (rate > best) best = rate, bestEvents = events, bestWall = wallRate;
     }
     const long hwm = statusKiB("VmHWM");
-    std::printf("RESULT N=%zu phi=%.4g collisions_per_s=%.4g ns_per_collision=%.4g events_per_collision=%.4g "
+    std::printf("RESULT N=%zu phi=%.4g collisions_per_s=%.4g wall_collisions_per_s=%.4g ns_per_collision=%.4g events_per_collision=%.4g "
                 "peak_kib=%ld bytes_per_particle=%.1f\n",
-                sys.size(), sys.numberDensity() * M_PI / 6, best, 1e9 / best, bestEvents, hwm, hwm * 1024.0 / n);
+                sys.size(), sys.numberDensity() * M_PI / 6, best, bestWall, 1e9 / best, bestEvents, hwm, hwm * 1024.0 / n);
     return 0;
 }

@@ -41,33 +41,49 @@ public:
             width_[a] = L[a] / n_[a];
         }
         const std::size_t cells = std::size_t(n_[0]) * n_[1] * n_[2];
-        head_.assign(cells, -1);
-        next_.assign(sys_.size(), -1);
-        prev_.assign(sys_.size(), -1);
         cell_.assign(sys_.size(), 0);
         for (std::uint32_t i = 0; i < sys_.size(); ++i) {
             std::uint32_t c = loaded_.empty() ? cellOfPosition(sys_.particles[i].r) : loaded_[i];
             if (c >= cells) throw InputError("CellList: saved cell " + std::to_string(c) + " of particle " + std::to_string(i) + " is outside the grid");
-            insert(i, c);
+            cell_[i] = c;
         }
         loaded_.clear();
+        // Capacity per cell: the fullest cell, rounded up to a multiple of 4 with some room to spare (a cell
+        // that fills up later doubles the capacity of all: rare, O(cells)).
+        std::vector<std::uint32_t> fill(cells, 0);
+        std::uint32_t fullest = 0;
+        for (std::uint32_t c : cell_) fullest = std::max(fullest, ++fill[c]);
+        layout(std::max<std::uint32_t>(4, (fullest + 1 + 3) & ~3u));
     }
 
     void gather(std::uint32_t i, double, Candidates& out) const override {
+        // The 27 cells around i's own, as three runs of three cells along x. Each partner's hot record is
+        // prefetched here, so the interaction finds it in cache when it predicts.
+        const Particle* particles = sys_.particles.data();
         int k[3];
         coords(cell_[i], k);
+        int xs[3], nxs[3];
+        for (int d = 0; d < 3; ++d) {
+            xs[d] = k[0] + d - 1, nxs[d] = 0;
+            wrapIndex(xs[d], nxs[d], n_[0]);
+        }
         for (int dz = -1; dz <= 1; ++dz) {
             int z = k[2] + dz, nz = 0;
             wrapIndex(z, nz, n_[2]);
             for (int dy = -1; dy <= 1; ++dy) {
                 int y = k[1] + dy, ny = 0;
                 wrapIndex(y, ny, n_[1]);
-                for (int dx = -1; dx <= 1; ++dx) {
-                    int x = k[0] + dx, nx = 0;
-                    wrapIndex(x, nx, n_[0]);
-                    const std::uint8_t image = ImageCode::pack(nx, ny, nz);
-                    for (std::int32_t j = head_[index(x, y, z)]; j != -1; j = next_[j])
-                        if (std::uint32_t(j) != i) out.add(std::uint32_t(j), image);
+                const std::uint32_t row = std::uint32_t(n_[0]) * std::uint32_t(y + n_[1] * z);
+                for (int d = 0; d < 3; ++d) {
+                    const std::uint32_t c = row + std::uint32_t(xs[d]);
+                    const std::uint8_t image = ImageCode::pack(nxs[d], ny, nz);
+                    const std::uint32_t* members = slots_.data() + std::size_t(c) * capacity_;
+                    for (std::uint32_t s = 0, m = count_[c]; s < m; ++s) {
+                        const std::uint32_t j = members[s];
+                        if (j == i) continue;
+                        __builtin_prefetch(particles + j);
+                        out.add(j, image);
+                    }
                 }
             }
         }
@@ -152,25 +168,41 @@ private:
         for (int a = 0; a < 3; ++a) k[a] = std::clamp(int(std::floor(r[a] / width_[a])), 0, n_[a] - 1);
         return std::uint32_t(index(k[0], k[1], k[2]));
     }
+    /// Cell arrays: cell c holds count_[c] ids in slots_[c * capacity_ ...]; slot_[i] is i's place there.
+    /// Their order within a cell is irrelevant (a prediction is a minimum over a total order), so it need not
+    /// be saved: cell_ alone is.
+    void layout(std::uint32_t capacity) {
+        capacity_ = capacity;
+        const std::size_t cells = std::size_t(n_[0]) * n_[1] * n_[2];
+        count_.assign(cells, 0);
+        slots_.assign(cells * capacity_, 0);
+        slot_.assign(sys_.size(), 0);
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) insert(i, cell_[i]);
+    }
     void insert(std::uint32_t i, std::uint32_t c) {
         cell_[i] = c;
-        prev_[i] = -1;
-        next_[i] = head_[c];
-        if (head_[c] != -1) prev_[head_[c]] = std::int32_t(i);
-        head_[c] = std::int32_t(i);
+        if (count_[c] == capacity_) {
+            layout(2 * capacity_);  // re-inserts i too
+            return;
+        }
+        slot_[i] = count_[c];
+        slots_[std::size_t(c) * capacity_ + count_[c]++] = i;
     }
     void remove(std::uint32_t i) {
-        if (prev_[i] != -1) next_[prev_[i]] = next_[i];
-        else head_[cell_[i]] = next_[i];
-        if (next_[i] != -1) prev_[next_[i]] = prev_[i];
+        const std::uint32_t c = cell_[i];
+        std::uint32_t* members = slots_.data() + std::size_t(c) * capacity_;
+        const std::uint32_t last = members[--count_[c]];
+        members[slot_[i]] = last;
+        slot_[last] = slot_[i];
     }
 
     System& sys_;
     double minWidth_;
     int n_[3] = {0, 0, 0};
     double width_[3] = {1, 1, 1};
-    std::vector<std::int32_t> head_, next_, prev_;
-    std::vector<std::uint32_t> cell_;
+    std::uint32_t capacity_ = 0;
+    std::vector<std::uint32_t> count_, slots_, slot_;
+    std::vector<std::uint32_t> cell_;  ///< cell of each particle (saved)
     std::vector<std::uint32_t> loaded_;
 };
 
