@@ -4,6 +4,8 @@ add_executable(ricochet
   ricochet/cmd_run.cpp
   ricochet/cmd_info.cpp
   ricochet/cmd_plugins.cpp
+  ricochet/cmd_edit.cpp
+  ricochet/cmd_check.cpp
   ricochet/generate.cpp)
 target_link_libraries(ricochet PRIVATE ricochet_plugins ricochet_core Boost::program_options)
 target_include_directories(ricochet PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ricochet)

@@ -7,7 +7,8 @@ add_library(ricochet_core STATIC
   src/scheduler.cpp
   src/event_queue.cpp
   src/block_average.cpp
-  src/text_util.cpp)
+  src/text_util.cpp
+  src/diagnostics.cpp)
 target_include_directories(ricochet_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)

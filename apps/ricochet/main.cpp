@@ -17,6 +17,8 @@ const char* kUsageText =
     "  init      create a new state file (FCC lattice, Maxwell-Boltzmann velocities)\n"
     "  run       run a state file for a number of collisions or a simulated time\n"
     "  info      describe what a state file holds\n"
+    "  edit      change a saved state (parameters, plugins, temperature, density) and write a new one\n"
+    "  check     validate state files: structure, then physics (overlaps, particles outside the box)\n"
     "  plugins   list the plugins of every kind with their parameters\n"
     "\n"
     "'ricochet <command> --help' describes each command.\n"
@@ -41,6 +43,8 @@ int main(int argc, char** argv) {
         if (command == "run") return run(args);
         if (command == "info") return info(args);
         if (command == "plugins") return plugins(args);
+        if (command == "edit") return edit(args);
+        if (command == "check") return check(args);
     } catch (const ricochet::InputError& e) {
         std::fprintf(stderr, "ricochet %s: error: %s\n", command.c_str(), e.what());
         return kBadInput;

@@ -1,0 +1,43 @@
+// ricochet check: validates a state file (structure, then physics) and reports every problem found.
+#include "commands.hpp"
+#include "options.hpp"
+
+#include "ricochet/diagnostics.hpp"
+#include "ricochet/errors.hpp"
+#include "ricochet/state_file.hpp"
+#include "ricochet/text_util.hpp"
+
+#include <cstdio>
+
+namespace ricochet::cli {
+
+int check(const std::vector<std::string>& args) {
+    po::options_description options("options");
+    options.add_options()
+        ("help,h", "show this help")
+        ("input", po::value<std::vector<std::string>>()->required(), "state files (positional)")
+        ("overlap-tolerance", po::value<double>()->default_value(1e-9),
+         "allowed overlap, as a fraction of the contact distance");
+    po::positional_options_description positional;
+    positional.add("input", -1);
+    po::variables_map vm;
+    if (auto status = parseOptions("check", "STATE...", options, positional, args, vm)) return *status;
+    int status = kOk;
+    for (const auto& path : vm["input"].as<std::vector<std::string>>()) {
+        std::unique_ptr<System> system;
+        try {
+            system = loadState(path);
+        } catch (const InputError& e) {
+            std::printf("%s: invalid: %s\n", path.c_str(), e.what());
+            status = kBadInput;
+            continue;
+        }
+        const auto problems = checkState(*system, vm["overlap-tolerance"].as<double>());
+        for (const auto& p : problems) std::printf("%s: %s\n", path.c_str(), p.c_str());
+        if (problems.empty()) std::printf("%s: ok (%zu particles)\n", path.c_str(), system->size());
+        else status = kBadInput;
+    }
+    return status;
+}
+
+}  // namespace ricochet::cli
