@@ -3,6 +3,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 #include <unistd.h>
 
 namespace ricochet::test {
@@ -43,6 +46,45 @@ std::string temporaryDirectory(const std::string& name) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir.string();
+}
+
+std::string readFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error("test: cannot read " + path);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void writeFile(const std::string& path, const std::string& bytes) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << bytes;
+    if (!out) throw std::runtime_error("test: cannot write " + path);
+}
+
+std::string firstDifference(const std::string& a, const std::string& b) {
+    std::istringstream x(a), y(b);
+    std::string l1, l2;
+    for (int line = 1;; ++line) {
+        const bool more1 = bool(std::getline(x, l1)), more2 = bool(std::getline(y, l2));
+        if (!more1 && !more2) return a == b ? "identical" : "same lines, different line ends";
+        if (!more1) l1 = "<end of text>";
+        if (!more2) l2 = "<end of text>";
+        if (!more1 || !more2 || l1 != l2)
+            return "line " + std::to_string(line) + ": '" + l1.substr(0, 200) + "' vs '" + l2.substr(0, 200) + "'";
+    }
+}
+
+void runAndExport(System& system, const StopCondition& stop) {
+    Scheduler scheduler(system);
+    scheduler.run(stop);
+    scheduler.exportEvents();
+}
+
+StopCondition collisions(std::uint64_t n) {
+    StopCondition stop;
+    stop.collisions = n;
+    return stop;
 }
 
 }  // namespace ricochet::test

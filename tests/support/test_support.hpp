@@ -20,4 +20,15 @@ double kineticEnergy(const System& system);
 /// A fresh temporary directory for a test.
 std::string temporaryDirectory(const std::string& name);
 
+/// Whole file as bytes (no decompression); empty string and a failed check if it cannot be read.
+std::string readFile(const std::string& path);
+/// Writes bytes as they are (no compression, not atomic): for fixtures and deliberately broken files.
+void writeFile(const std::string& path, const std::string& bytes);
+/// "identical", or the first line where two texts differ (both shown, cut to 200 characters).
+std::string firstDifference(const std::string& a, const std::string& b);
+/// Runs a scheduler on `system` until `stop`, then writes its pending events back (ready to save).
+void runAndExport(System& system, const StopCondition& stop);
+/// Collisions-only stop condition.
+StopCondition collisions(std::uint64_t n);
+
 }  // namespace ricochet::test
