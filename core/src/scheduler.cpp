@@ -26,6 +26,7 @@ Scheduler::Scheduler(System& system) : sys_(system) {
     }
     // Rebasing is O(N); every 64 N events it costs under 2 % of one event each.
     rebaseEvery_ = 64 * std::max<std::uint64_t>(sys_.size(), 1024);
+    streams_ = sys_.dynamics->streams();
     sys_.neighbourhood->build();
     if (sys_.pendingEvents.size() == sys_.size()) restoreEvents();
     else predictAll();
@@ -60,8 +61,7 @@ void Scheduler::restoreEvents() {
 void Scheduler::exportEvents() { sys_.pendingEvents = events_; }
 
 void Scheduler::predict(std::uint32_t i) {
-    Particle& p = sys_.particles[i];
-    p.streamTo(sys_.now);
+    if (streams_) sys_.particles[i].streamTo(sys_.now);
     std::uint32_t data = 0;
     const double crossing = sys_.neighbourhood->nextEvent(i, sys_.now, data);
     candidates_.clear();
@@ -116,17 +116,40 @@ void Scheduler::updateNextSystemEvent() {
     }
 }
 
+namespace {
+/// Collects what a system event changed, so the scheduler re-predicts each particle once afterwards.
+class SystemEventContext : public EventContext {
+public:
+    SystemEventContext(std::vector<std::uint32_t>& changed, std::function<void(const CollisionRecord&)> onCollision)
+        : changed_(changed), onCollision_(std::move(onCollision)) {}
+    void changed(std::uint32_t i) override { changed_.push_back(i); }
+    void allChanged() override { all = true; }
+    void collision(const CollisionRecord& record) override { onCollision_(record); }
+    bool all = false;
+
+private:
+    std::vector<std::uint32_t>& changed_;
+    std::function<void(const CollisionRecord&)> onCollision_;
+};
+}  // namespace
+
 void Scheduler::executeSystemEvent(std::size_t k) {
     sys_.now = nextSystemTime_;
     ++sys_.events;
     ++runEvents_;
     changed_.clear();
-    bool all = false;
-    sys_.systemEvents[k]->fire(sys_.now, changed_, all);
-    if (all) {
+    SystemEventContext context(changed_, [this](const CollisionRecord& record) {
+        ++sys_.collisions;
+        ++runCollisions_;
+        for (Output* o : collisionHooks_) o->onCollision(record);
+    });
+    sys_.systemEvents[k]->fire(sys_.now, context);
+    if (context.all) {
         for (auto& p : sys_.particles) ++p.count;
         for (std::uint32_t i = 0; i < sys_.size(); ++i) predict(i);
     } else {
+        std::sort(changed_.begin(), changed_.end());
+        changed_.erase(std::unique(changed_.begin(), changed_.end()), changed_.end());
         for (std::uint32_t i : changed_) ++sys_.particles[i].count;
         for (std::uint32_t i : changed_) predict(i);
     }

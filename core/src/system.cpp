@@ -34,7 +34,8 @@ void System::reseed(std::uint64_t newSeed) {
 }
 
 void System::synchronise() {
-    for (auto& p : particles) p.streamTo(now);
+    if (!dynamics || dynamics->streams())
+        for (auto& p : particles) p.streamTo(now);
     pendingEvents.clear();
     if (neighbourhood) neighbourhood->forgetParticleState();
 }

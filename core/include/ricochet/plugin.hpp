@@ -35,7 +35,10 @@ public:
     virtual double shearRate() const { return 0; }
     /// Peculiar velocity (relative to the streaming flow) of lab velocity v at position r.
     virtual Vec3 peculiar(const Vec3& v, const Vec3& /*r*/) const { return v; }
-    Vec3 peculiarVelocity(const Particle& p, double t) const { return peculiar(p.v, p.positionAt(t)); }
+    /// Peculiar velocity of particle p at local time t (p itself is not moved).
+    virtual Vec3 peculiarVelocity(const Particle& p, double t) const { return peculiar(p.v, p.positionAt(t)); }
+    /// False for velocity-only scenes (DSMC): particles have no trajectories and are never streamed.
+    virtual bool streams() const { return true; }
     /// Distance travelled relative to the flow in a free flight of length tau that ends with peculiar
     /// velocity V.
     virtual double flightLength(const Vec3& V, double tau) const { return V.norm() * tau; }
@@ -176,13 +179,23 @@ public:
 };
 
 // ---------------------------------------------------------------------------------------------------------
+/// What a system event may do to the rest of the simulation.
+class EventContext {
+public:
+    virtual ~EventContext() = default;
+    /// Particle i's trajectory changed (it was streamed to now first): re-predict it.
+    virtual void changed(std::uint32_t i) = 0;
+    virtual void allChanged() = 0;
+    /// A collision the event performed itself (e.g. DSMC): counted and passed to the outputs.
+    virtual void collision(const CollisionRecord& record) = 0;
+};
+
 /// An event of the whole system at a scheduled time (sampling tick, DSMC step, boundary bookkeeping).
 class SystemEvent : public Plugin {
 public:
     virtual double nextTime() const = 0;
-    /// Runs the event at `now` (== nextTime()). Returns particle ids whose trajectories changed, which the
-    /// scheduler re-predicts; `allChanged` asks for all of them.
-    virtual void fire(double now, std::vector<std::uint32_t>& changed, bool& allChanged) = 0;
+    /// Runs the event at `now` (== nextTime()) and schedules the next one.
+    virtual void fire(double now, EventContext& context) = 0;
 };
 
 // ---------------------------------------------------------------------------------------------------------

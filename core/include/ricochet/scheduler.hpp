@@ -63,6 +63,7 @@ private:
     std::size_t nextSystem_ = SIZE_MAX;
     double nextSystemTime_ = INFINITY;
     std::uint64_t rebaseEvery_ = 0;
+    bool streams_ = true;
     std::uint64_t runCollisions_ = 0, runEvents_ = 0;
     double wallSeconds_ = 0;
     double runStartSimTime_ = 0;
