@@ -1,6 +1,7 @@
 // ricochet init: a new state file.
 #include "commands.hpp"
 #include "generate.hpp"
+#include "generate_dsmc.hpp"
 #include "options.hpp"
 
 #include "ricochet/errors.hpp"
@@ -43,6 +44,8 @@ int init(const std::vector<std::string>& args) {
     options.add_options()
         ("help,h", "show this help")
         ("cells", po::value<std::string>()->default_value("7,7,7"), "FCC unit cells NX,NY,NZ (N = 4 NX NY NZ)")
+        ("dsmc", "DSMC of the Enskog equation instead of MD: velocity samples, EnskogDSMC system event")
+        ("samples", po::value<std::uint64_t>()->default_value(1372), "with --dsmc: number of velocity samples N")
         ("density", po::value<double>()->default_value(0.5), "number density n sigma^3 (sets the box)")
         ("alpha", po::value<double>()->default_value(1.0), "coefficient of restitution in [0, 1]")
         ("shear-rate", po::value<double>()->default_value(0.0),
@@ -61,15 +64,31 @@ int init(const std::vector<std::string>& args) {
     LatticeSpec spec;
     std::unique_ptr<System> system;
     try {
-        spec.cells = parseCells(vm["cells"].as<std::string>());
-        spec.density = vm["density"].as<double>();
-        spec.alpha = vm["alpha"].as<double>();
-        spec.temperature = vm["temperature"].as<double>();
-        spec.shearRate = vm["shear-rate"].as<double>();
-        spec.seed = vm["seed"].as<std::uint64_t>();
-        if (vm.count("species")) spec.species = parseSpecies(vm["species"].as<std::string>());
-        else spec.species = {{Species{"A", vm["mass"].as<double>(), vm["diameter"].as<double>()}, 1.0}};
-        system = makeLatticeState(spec);
+        if (vm.count("dsmc")) {
+            if (vm.count("species") || !vm["cells"].defaulted())
+                throw InputError("--dsmc: single species, no lattice (use --samples, --mass, --diameter)");
+            DsmcSpec dsmc;
+            dsmc.samples = std::size_t(vm["samples"].as<std::uint64_t>());
+            dsmc.density = vm["density"].as<double>();
+            dsmc.alpha = spec.alpha = vm["alpha"].as<double>();
+            dsmc.temperature = vm["temperature"].as<double>();
+            dsmc.shearRate = vm["shear-rate"].as<double>();
+            dsmc.seed = vm["seed"].as<std::uint64_t>();
+            dsmc.species = Species{"A", vm["mass"].as<double>(), vm["diameter"].as<double>()};
+            system = makeDsmcState(dsmc);
+        } else if (!vm["samples"].defaulted()) {
+            throw InputError("--samples is for DSMC states: add --dsmc");
+        } else {
+            spec.cells = parseCells(vm["cells"].as<std::string>());
+            spec.density = vm["density"].as<double>();
+            spec.alpha = vm["alpha"].as<double>();
+            spec.temperature = vm["temperature"].as<double>();
+            spec.shearRate = vm["shear-rate"].as<double>();
+            spec.seed = vm["seed"].as<std::uint64_t>();
+            if (vm.count("species")) spec.species = parseSpecies(vm["species"].as<std::string>());
+            else spec.species = {{Species{"A", vm["mass"].as<double>(), vm["diameter"].as<double>()}, 1.0}};
+            system = makeLatticeState(spec);
+        }
         if (vm.count("add-output"))
             for (const auto& item : vm["add-output"].as<std::vector<std::string>>()) addPluginSpec(*system, "Output", item);
     } catch (const InputError& e) {

@@ -9,6 +9,7 @@
 #include "ricochet/state_file.hpp"
 #include "ricochet/text_util.hpp"
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <unistd.h>
@@ -18,12 +19,53 @@ namespace ricochet::cli {
 namespace {
 
 volatile std::sig_atomic_t gSignals = 0;
+volatile std::sig_atomic_t gSignalNumber = 0;
 
-void onSignal(int) {
-    // First signal: finish the current event and save. Second: leave at once.
+void onSignal(int number) {
+    // First signal: finish the current event, save the state and the results. Second: leave at once.
     if (gSignals > 0) _exit(kInterrupted);
     gSignals = 1;
+    gSignalNumber = number;
     Scheduler::requestStop();
+}
+
+/// Numbered snapshots <stem>.snapshot-<collisions>.xml.gz with matching partial results; keeps the last K.
+class Snapshots {
+public:
+    Snapshots(std::string stem, int keep) : stem_(std::move(stem)), keep_(keep) {}
+    void write(const System& system, const Results& partial, std::uint64_t collisions) {
+        char number[32];
+        std::snprintf(number, sizeof number, "%012llu", (unsigned long long)collisions);
+        const std::string base = stem_ + ".snapshot-" + number;
+        writeAtomically(base + ".results.xml", partial.toXml());
+        saveState(system, base + ".xml.gz");  // state last: a snapshot with a state always has its results
+        written_.push_back(base);
+        while (keep_ > 0 && int(written_.size()) > keep_) {
+            std::remove((written_.front() + ".xml.gz").c_str());
+            std::remove((written_.front() + ".results.xml").c_str());
+            written_.erase(written_.begin());
+        }
+    }
+
+private:
+    std::string stem_;
+    int keep_;
+    std::vector<std::string> written_;
+};
+
+void printResults(const Results& results, const std::string& input, const Scheduler& scheduler, const std::string& path) {
+    std::printf("%s: %llu collisions in %.3g s (%.3g Mcoll/s); results in %s\n", input.c_str(),
+                (unsigned long long)scheduler.runCollisions(), scheduler.wallSeconds(),
+                scheduler.wallSeconds() > 0 ? double(scheduler.runCollisions()) / scheduler.wallSeconds() / 1e6 : 0.0,
+                path.c_str());
+    for (const char* key : {"temperature", "pressure", "compressibility_factor", "v2_ratio_yx", "v2_ratio_zx",
+                            "viscosity_stress", "viscosity_dissipation", "normal_stress_in_plane",
+                            "normal_stress_out_of_plane", "mean_free_time", "mean_free_path"})
+        if (const auto* e = results.find(key))
+            std::printf("  %-28s %.6g%s\n", key, e->values[0],
+                        e->errors.empty() || std::isnan(e->errors[0]) ? "" : (" +- " + formatDouble(e->errors[0])).c_str());
+    for (const char* key : {"warning", "failure", "interrupted"})
+        if (const auto* t = results.findText(key)) std::printf("  %s: %s\n", key, t->c_str());
 }
 
 std::string stem(const std::string& path) {
@@ -74,6 +116,9 @@ int run(const std::vector<std::string>& args) {
         ("seed", po::value<std::uint64_t>(), "reseed the random generator stored in the state")
         ("add-output", po::value<std::vector<std::string>>()->composing(),
          "add an output plugin TYPE[:name=value,...] (repeatable; saved with the state)")
+        ("snapshot-every-collisions", po::value<std::uint64_t>(), "write a numbered state and partial results every N collisions")
+        ("snapshot-every-time", po::value<double>(), "... and/or every T of simulated time")
+        ("keep", po::value<int>(), "keep only the last K snapshots")
         ("quiet,q", "no progress line");
     po::positional_options_description positional;
     positional.add("input", 1);
@@ -108,10 +153,35 @@ int run(const std::vector<std::string>& args) {
     std::signal(SIGTERM, onSignal);
     const bool quiet = vm.count("quiet") > 0;
     const bool terminal = ::isatty(fileno(stderr));
+    const auto progress = quiet ? std::function<void(const Progress&)>{}
+                                : [terminal](const Progress& p) { printProgress(p, terminal); };
+
+    // Snapshots: the run proceeds in chunks that end at each snapshot; stopping and going on inside one
+    // scheduler changes nothing, so every snapshot is exactly the state an uninterrupted run passes through.
+    Snapshots snapshots(stem(output.empty() ? input : output), vm.count("keep") ? vm["keep"].as<int>() : 0);
+    const std::uint64_t everyCollisions = vm.count("snapshot-every-collisions") ? vm["snapshot-every-collisions"].as<std::uint64_t>() : 0;
+    const double everyTime = vm.count("snapshot-every-time") ? vm["snapshot-every-time"].as<double>() : 0;
+    if (vm.count("snapshot-every-time") && !(everyTime > 0)) {
+        std::fprintf(stderr, "ricochet run: --snapshot-every-time must be positive\n");
+        return kUsage;
+    }
     std::string failure;
     try {
-        scheduler.run(stop, quiet ? std::function<void(const Progress&)>{}
-                                  : [terminal](const Progress& p) { printProgress(p, terminal); });
+        double nextSnapshotTime = everyTime > 0 ? system->simTime() + everyTime : INFINITY;
+        while (true) {
+            StopCondition chunk = stop;
+            if (everyCollisions > 0)
+                chunk.collisions = std::min(stop.collisions, (scheduler.runCollisions() / everyCollisions + 1) * everyCollisions);
+            chunk.time = std::min(stop.time, nextSnapshotTime);
+            scheduler.run(chunk, progress);
+            const bool finished = scheduler.runCollisions() >= stop.collisions || system->simTime() >= stop.time;
+            if (Scheduler::stopRequested() || finished) break;
+            if (system->simTime() >= nextSnapshotTime) nextSnapshotTime += everyTime;
+            scheduler.exportEvents();
+            Results partial;
+            scheduler.report(partial);
+            snapshots.write(*system, partial, scheduler.runCollisions());
+        }
     } catch (const RunError& e) {
         failure = e.what();
     }
@@ -119,31 +189,27 @@ int run(const std::vector<std::string>& args) {
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
 
+    std::string statePath = output;
+    if (statePath.empty() && (gSignals || !failure.empty())) statePath = stem(input) + ".interrupted.xml.gz";
     scheduler.exportEvents();
-    if (!output.empty()) saveState(*system, output);
+    if (!statePath.empty()) saveState(*system, statePath);
     Results results;
     scheduler.report(results);
     if (!failure.empty()) results.text("run", "failure", failure);
+    if (gSignals) results.text("run", "interrupted", "stopped by signal after " + std::to_string(scheduler.runCollisions()) + " collisions");
     writeAtomically(resultsPath, results.toXml());
     if (vm.count("summary")) writeAtomically(vm["summary"].as<std::string>(), results.toJson());
-    if (!quiet) {
-        auto show = [&](const char* name) {
-            if (const auto* e = results.find(name))
-                std::printf("  %-24s %.6g%s\n", name, e->values[0],
-                            e->errors.empty() ? "" : (" +- " + formatDouble(e->errors[0])).c_str());
-        };
-        std::printf("%s: %llu collisions in %.3g s (%.3g Mcoll/s); results in %s\n", input.c_str(),
-                    (unsigned long long)scheduler.runCollisions(), scheduler.wallSeconds(),
-                    scheduler.wallSeconds() > 0 ? scheduler.runCollisions() / scheduler.wallSeconds() / 1e6 : 0.0,
-                    resultsPath.c_str());
-        for (const char* key : {"temperature", "pressure", "compressibility_factor", "mean_free_time", "mean_free_path"}) show(key);
-    }
+    if (!quiet) printResults(results, input, scheduler, resultsPath);
     if (!failure.empty()) {
         std::fprintf(stderr, "ricochet run: run failed: %s%s\n", failure.c_str(),
-                     output.empty() ? "" : ("; the state at failure is in " + output).c_str());
+                     statePath.empty() ? "" : ("; the state at failure is in " + statePath).c_str());
         return kRunFailed;
     }
-    return gSignals ? kInterrupted : kOk;
+    if (gSignals) {
+        std::fprintf(stderr, "ricochet run: interrupted; state in %s, results in %s\n", statePath.c_str(), resultsPath.c_str());
+        return gSignalNumber == SIGTERM ? kTerminated : kInterrupted;
+    }
+    return kOk;
 }
 
 }  // namespace ricochet::cli

@@ -22,7 +22,7 @@ const char* kUsageText =
     "  plugins   list the plugins of every kind with their parameters\n"
     "\n"
     "'ricochet <command> --help' describes each command.\n"
-    "exit status: 0 success, 1 run failed, 2 bad command line, 3 bad input file, 130 interrupted\n";
+    "exit status: 0 success, 1 run failed, 2 bad command line, 3 bad input file, 130/143 interrupted by SIGINT/SIGTERM\n";
 
 }  // namespace
 

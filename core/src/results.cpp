@@ -50,6 +50,12 @@ const Results::Entry* Results::find(const std::string& name) const {
     return nullptr;
 }
 
+const std::string* Results::findText(const std::string& name) const {
+    for (const auto& [key, value] : texts_)
+        if (key.substr(key.find('.') + 1) == name) return &value;
+    return nullptr;
+}
+
 namespace {
 std::string numbers(const std::vector<double>& v) {
     std::string s;

@@ -16,8 +16,10 @@ using Clock = std::chrono::steady_clock;
 }  // namespace
 
 void Scheduler::requestStop() { gStopRequested = 1; }
+bool Scheduler::stopRequested() { return gStopRequested != 0; }
 
 Scheduler::Scheduler(System& system) : sys_(system) {
+    gStopRequested = 0;
     if (!sys_.dynamics || !sys_.boundary || !sys_.interaction || !sys_.neighbourhood)
         throw InputError("a state needs a Dynamics, a Boundary, an Interaction and a Neighbourhood");
     for (auto& o : sys_.outputs) {
@@ -175,16 +177,18 @@ void Scheduler::rebase() {
 }
 
 void Scheduler::run(const StopCondition& stop, const std::function<void(const Progress&)>& progress) {
-    gStopRequested = 0;
     const auto wallStart = Clock::now();
     auto lastReport = wallStart;
-    runStartSimTime_ = sys_.simTime();
     RunInfo info;
     info.targetCollisions = stop.collisions == UINT64_MAX ? 0 : stop.collisions;
     info.targetTime = stop.time;
-    for (auto& o : sys_.outputs) o->onRunStart(sys_.now, info);
-    nextSample_.clear();
-    for (Output* o : sampleHooks_) nextSample_.push_back(sys_.now + o->sampleInterval());
+    if (!started_) {  // later calls continue the same run: statistics go on
+        started_ = true;
+        runStartSimTime_ = sys_.simTime();
+        for (auto& o : sys_.outputs) o->onRunStart(sys_.now, info);
+        nextSample_.clear();
+        for (Output* o : sampleHooks_) nextSample_.push_back(sys_.now + o->sampleInterval());
+    }
 
     auto report = [&](Clock::time_point now) {
         Progress pr;
@@ -192,7 +196,7 @@ void Scheduler::run(const StopCondition& stop, const std::function<void(const Pr
         pr.target = info.targetCollisions;
         pr.simTime = sys_.simTime();
         pr.targetTime = stop.time;
-        pr.wallSeconds = std::chrono::duration<double>(now - wallStart).count();
+        pr.wallSeconds = wallSeconds_ + std::chrono::duration<double>(now - wallStart).count();
         progress(pr);
     };
 
@@ -235,7 +239,7 @@ void Scheduler::run(const StopCondition& stop, const std::function<void(const Pr
             }
         }
     }
-    wallSeconds_ = std::chrono::duration<double>(Clock::now() - wallStart).count();
+    wallSeconds_ += std::chrono::duration<double>(Clock::now() - wallStart).count();
     if (progress) report(Clock::now());
 }
 

@@ -28,6 +28,7 @@ public:
 
     const std::vector<Entry>& entries() const { return entries_; }
     const Entry* find(const std::string& name) const;
+    const std::string* findText(const std::string& name) const;
     std::string toXml() const;
     /// Flat object: every scalar, vector and matrix by name (prefixed by its section when two sections
     /// use one name), errors as `<name>_err`. Tables stay in the XML file.

@@ -27,7 +27,9 @@ class Scheduler {
 public:
     explicit Scheduler(System& system);
 
-    /// Runs until the stop condition. `progress` is called about once per second of wall time.
+    /// Runs until the stop condition (collisions counted from the first call). Calling it again continues
+    /// the same run: statistics go on, so a run in chunks equals a run in one go.
+    /// `progress` is called about once per second of wall time.
     void run(const StopCondition& stop, const std::function<void(const Progress&)>& progress = {});
     /// Run-level results (counts, timings) and every output's.
     void report(Results& results) const;
@@ -35,6 +37,7 @@ public:
     void exportEvents();
     /// Requests a graceful stop after the current event (safe to call from a signal handler).
     static void requestStop();
+    static bool stopRequested();
 
     double wallSeconds() const { return wallSeconds_; }
     std::uint64_t runCollisions() const { return runCollisions_; }
@@ -64,6 +67,7 @@ private:
     double nextSystemTime_ = INFINITY;
     std::uint64_t rebaseEvery_ = 0;
     bool streams_ = true;
+    bool started_ = false;
     std::uint64_t runCollisions_ = 0, runEvents_ = 0;
     double wallSeconds_ = 0;
     double runStartSimTime_ = 0;
