@@ -9,6 +9,7 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include <functional>
 #include <map>
 #include <string>
 
@@ -65,17 +66,46 @@ std::string sampleValue(const ParamSpec& p) {
     return "";
 }
 
-/// Contexts a plugin may be created in: a plain elastic box and, where the plugins exist, a sheared one.
+ptree withRequired(const std::string& type, const PluginSchema& schema, std::map<std::string, std::string>* given = nullptr) {
+    std::map<std::string, std::string> values;
+    for (const auto& p : schema.params())
+        if (p.required()) values[p.name] = sampleValue(p);
+    if (given) *given = values;
+    return element(type, values);
+}
+
+template <class Kind>
+void addVariants(const std::string& kind, const std::vector<std::function<std::unique_ptr<System>()>>& bases,
+                 std::vector<std::unique_ptr<System>>& out) {
+    for (const auto& [name, entry] : Registry<Kind>::instance().entries())
+        for (const auto& make : bases) {
+            auto sys = make();
+            try {
+                addPluginFromTree(*sys, kind, withRequired(name, *entry.schema), "context: ");
+                out.push_back(std::move(sys));
+            } catch (const InputError&) {
+            }
+        }
+}
+
+/// Systems a plugin may be created in: a plain elastic box, a sheared one where the plugins exist, and
+/// each of those with one plugin swapped for every other registered one (some plugins need a partner).
 std::vector<std::unique_ptr<System>> contexts() {
+    std::vector<std::function<std::unique_ptr<System>()>> bases{[] { return test::lattice(3, 3, 3, 0.4); }};
+    if (Registry<Boundary>::instance().find("LeesEdwards") && Registry<Dynamics>::instance().find("SLLOD"))
+        bases.push_back([] {
+            LatticeSpec spec;
+            spec.cells = {3, 3, 3};
+            spec.density = 0.4;
+            spec.shearRate = 0.1;
+            return makeLatticeState(spec);
+        });
     std::vector<std::unique_ptr<System>> out;
-    out.push_back(test::lattice(3, 3, 3, 0.4));
-    if (Registry<Boundary>::instance().find("LeesEdwards") && Registry<Dynamics>::instance().find("SLLOD")) {
-        LatticeSpec spec;
-        spec.cells = {3, 3, 3};
-        spec.density = 0.4;
-        spec.shearRate = 0.1;
-        out.push_back(makeLatticeState(spec));
-    }
+    for (const auto& make : bases) out.push_back(make());
+    addVariants<Boundary>("Boundary", bases, out);
+    addVariants<Dynamics>("Dynamics", bases, out);
+    addVariants<Interaction>("Interaction", bases, out);
+    addVariants<Neighbourhood>("Neighbourhood", bases, out);
     return out;
 }
 
@@ -85,9 +115,7 @@ void roundTripEvery(const std::string& kind, int& checked) {
     for (const auto& [name, entry] : Registry<Kind>::instance().entries()) {
         BOOST_TEST_CONTEXT(kind << " " << name) {
             std::map<std::string, std::string> given;
-            for (const auto& p : entry.schema->params())
-                if (p.required()) given[p.name] = sampleValue(p);
-            const ptree in = element(name, given);
+            const ptree in = withRequired(name, *entry.schema, &given);
             std::unique_ptr<Kind> plugin;
             std::string lastError;
             for (auto& sys : systems) {
