@@ -36,15 +36,23 @@ Scheduler::Scheduler(System& system) : sys_(system) {
 }
 
 void Scheduler::tuneQueue() {
-    // Bucket width from the mean time to the next event, so a bucket holds about one event.
-    double sum = 0;
-    std::size_t finite = 0;
-    for (const auto& e : events_)
-        if (std::isfinite(e.time)) sum += e.time - sys_.now, ++finite;
+    // Bucket width from the density of the earliest pending events, so a bucket near the front holds about
+    // one event: the k-th earliest of N events lies at about k / (event rate). (The mean time to the next
+    // event is no good: its long tail of far crossings and stale predictions made buckets near the front
+    // hold hundreds of events at N = 10^6.) Tuning changes speed only, never the order of events.
     const std::uint32_t n = std::uint32_t(std::max<std::size_t>(sys_.size(), 1));
-    double horizon = finite ? sum / double(finite) : 1.0;
-    if (!(horizon > 0)) horizon = 1.0;
-    queue_.reset(n, sys_.now, horizon / n, 2 * n);
+    std::vector<double> ahead;
+    ahead.reserve(events_.size());
+    for (const auto& e : events_)
+        if (std::isfinite(e.time)) ahead.push_back(e.time - sys_.now);
+    double width = 1.0 / n;
+    if (!ahead.empty()) {
+        const std::size_t k = std::max<std::size_t>(1, ahead.size() / 16);
+        std::nth_element(ahead.begin(), ahead.begin() + std::ptrdiff_t(k - 1), ahead.end());
+        const double front = ahead[k - 1];
+        if (front > 0 && std::isfinite(front)) width = front / double(k);
+    }
+    queue_.reset(n, sys_.now, width, 2 * n);
     for (std::uint32_t i = 0; i < n; ++i) queue_.update(i, events_[i].time);
 }
 
@@ -67,6 +75,7 @@ void Scheduler::predict(std::uint32_t i) {
     std::uint32_t data = 0;
     const double crossing = sys_.neighbourhood->nextEvent(i, sys_.now, data);
     candidates_.clear();
+    candidates_.horizon = crossing;  // a pair event must be no later than the crossing to be scheduled
     sys_.neighbourhood->gather(i, sys_.now, candidates_);
     const PairEvent pair = sys_.interaction->predict(i, candidates_, sys_.now);
     PendingEvent& e = events_[i];

@@ -78,23 +78,43 @@ private:
         const double offset = box.slidingVelocity() != 0 ? box.offset(now) : 0.0;
         const std::size_t nSpecies = sys_.species.size();
         const double* sigma2Row = sigma2_.data() + (Monodisperse ? 0 : pi.species * nSpecies);
-        PairEvent best;
+        // Only events up to the horizon are wanted: start from it, with no partner.
+        PairEvent best{c.horizon, UINT32_MAX};
         const std::size_t n = c.ids.size();
+        const std::uint32_t* ids = c.ids.data();
+        const std::uint8_t* images = c.images.data();
+        // Scalar form of the Eigen expressions used by collide(), term for term and in the same order
+        // ((x + y) + z for dot products; r + v * (now - t) for positions), so both round identically and
+        // the components stay in registers.
+        const double rx = pi.r.x(), ry = pi.r.y(), rz = pi.r.z();
+        const double vx = pi.v.x(), vy = pi.v.y(), vz = pi.v.z();
         for (std::size_t k = 0; k < n; ++k) {
-            const std::uint32_t j = c.ids[k];
+            const std::uint32_t j = ids[k];
             const Particle& pj = particles[j];
-            Vec3 dr = pi.r - pj.positionAt(now);
-            Vec3 dv = pi.v - pj.v;
-            const std::uint8_t image = c.images[k];
-            if (image != ImageCode::kPrimary)
+            const double tau = now - pj.t;
+            double dx = rx - (pj.r.x() + pj.v.x() * tau);
+            double dy = ry - (pj.r.y() + pj.v.y() * tau);
+            double dz = rz - (pj.r.z() + pj.v.z() * tau);
+            double ux = vx - pj.v.x(), uy = vy - pj.v.y(), uz = vz - pj.v.z();
+            const std::uint8_t image = images[k];
+            if (image != ImageCode::kPrimary) {
+                Vec3 dr(dx, dy, dz), dv(ux, uy, uz);
                 box.applyImage(dr, dv, ImageCode::nx(image), ImageCode::ny(image), ImageCode::nz(image), offset);
-            const double rv = dr.dot(dv);
+                dx = dr.x(), dy = dr.y(), dz = dr.z();
+                ux = dv.x(), uy = dv.y(), uz = dv.z();
+            }
+            const double rv = (dx * ux + dy * uy) + dz * uz;
             if (!(rv < 0)) continue;  // receding or at rest relative to each other
             const double sigma2 = Monodisperse ? sigma2Row[0] : sigma2Row[pj.species];
-            const double gap = dr.squaredNorm() - sigma2;
+            const double gap = ((dx * dx + dy * dy) + dz * dz) - sigma2;
             double dt = 0;
             if (gap > 0) {
-                const double v2 = dv.squaredNorm();
+                // dt = gap / (-rv + sqrt(disc)) >= gap / (-2 rv): a pair that cannot beat the best so far
+                // is dropped before the square root and division (the margin covers their rounding, so the
+                // skipped pairs are exactly those whose time would come out later than, or at worst equal
+                // to, the best).
+                if (gap > -2 * rv * (best.time - now) * (1 + 1e-12)) continue;
+                const double v2 = (ux * ux + uy * uy) + uz * uz;
                 const double discriminant = rv * rv - v2 * gap;
                 if (discriminant < 0) continue;  // they miss
                 dt = gap / (-rv + std::sqrt(discriminant));
@@ -102,7 +122,7 @@ private:
             const double t = now + dt;
             if (t < best.time || (t == best.time && j < best.partner)) best = {t, j};
         }
-        return best;
+        return best.partner == UINT32_MAX ? PairEvent{} : best;
     }
 
     System& sys_;

@@ -53,13 +53,15 @@ public:
         std::vector<std::uint32_t> fill(cells, 0);
         std::uint32_t fullest = 0;
         for (std::uint32_t c : cell_) fullest = std::max(fullest, ++fill[c]);
-        layout(std::max<std::uint32_t>(4, (fullest + 1 + 3) & ~3u));
+        layout(std::max<std::uint32_t>(7, (fullest + 1) | 3u));  // count + ids: a multiple of 4 words
     }
 
     void gather(std::uint32_t i, double, Candidates& out) const override {
-        // The 27 cells around i's own, as three runs of three cells along x. Each partner's hot record is
+        // The 27 cells around i's own, as nine runs of three cells along x. Each partner's hot record is
         // prefetched here, so the interaction finds it in cache when it predicts.
         const Particle* particles = sys_.particles.data();
+        const std::uint32_t* cells = cells_.data();
+        const std::size_t stride = stride_;
         int k[3];
         coords(cell_[i], k);
         int xs[3], nxs[3];
@@ -73,13 +75,12 @@ public:
             for (int dy = -1; dy <= 1; ++dy) {
                 int y = k[1] + dy, ny = 0;
                 wrapIndex(y, ny, n_[1]);
-                const std::uint32_t row = std::uint32_t(n_[0]) * std::uint32_t(y + n_[1] * z);
+                const std::size_t row = std::size_t(n_[0]) * std::size_t(y + n_[1] * z);
                 for (int d = 0; d < 3; ++d) {
-                    const std::uint32_t c = row + std::uint32_t(xs[d]);
+                    const std::uint32_t* block = cells + (row + std::size_t(xs[d])) * stride;
                     const std::uint8_t image = ImageCode::pack(nxs[d], ny, nz);
-                    const std::uint32_t* members = slots_.data() + std::size_t(c) * capacity_;
-                    for (std::uint32_t s = 0, m = count_[c]; s < m; ++s) {
-                        const std::uint32_t j = members[s];
+                    for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
+                        const std::uint32_t j = block[s];
                         if (j == i) continue;
                         __builtin_prefetch(particles + j);
                         out.add(j, image);
@@ -168,31 +169,30 @@ private:
         for (int a = 0; a < 3; ++a) k[a] = std::clamp(int(std::floor(r[a] / width_[a])), 0, n_[a] - 1);
         return std::uint32_t(index(k[0], k[1], k[2]));
     }
-    /// Cell arrays: cell c holds count_[c] ids in slots_[c * capacity_ ...]; slot_[i] is i's place there.
-    /// Their order within a cell is irrelevant (a prediction is a minimum over a total order), so it need not
-    /// be saved: cell_ alone is.
+    /// Cell arrays: cell c is the block cells_[c * stride_ ...]: its member count, then that many ids;
+    /// slot_[i] is i's place in its block. Their order within a cell is irrelevant (a prediction is a minimum
+    /// over a total order), so it need not be saved: cell_ alone is.
     void layout(std::uint32_t capacity) {
-        capacity_ = capacity;
+        stride_ = capacity + 1;
         const std::size_t cells = std::size_t(n_[0]) * n_[1] * n_[2];
-        count_.assign(cells, 0);
-        slots_.assign(cells * capacity_, 0);
+        cells_.assign(cells * stride_, 0);
         slot_.assign(sys_.size(), 0);
         for (std::uint32_t i = 0; i < sys_.size(); ++i) insert(i, cell_[i]);
     }
     void insert(std::uint32_t i, std::uint32_t c) {
         cell_[i] = c;
-        if (count_[c] == capacity_) {
-            layout(2 * capacity_);  // re-inserts i too
+        std::uint32_t* block = cells_.data() + std::size_t(c) * stride_;
+        if (block[0] + 1 == stride_) {
+            layout(2 * (stride_ - 1));  // full: double every cell's capacity (re-inserts i too)
             return;
         }
-        slot_[i] = count_[c];
-        slots_[std::size_t(c) * capacity_ + count_[c]++] = i;
+        slot_[i] = ++block[0];
+        block[block[0]] = i;
     }
     void remove(std::uint32_t i) {
-        const std::uint32_t c = cell_[i];
-        std::uint32_t* members = slots_.data() + std::size_t(c) * capacity_;
-        const std::uint32_t last = members[--count_[c]];
-        members[slot_[i]] = last;
+        std::uint32_t* block = cells_.data() + std::size_t(cell_[i]) * stride_;
+        const std::uint32_t last = block[block[0]--];
+        block[slot_[i]] = last;
         slot_[last] = slot_[i];
     }
 
@@ -200,8 +200,8 @@ private:
     double minWidth_;
     int n_[3] = {0, 0, 0};
     double width_[3] = {1, 1, 1};
-    std::uint32_t capacity_ = 0;
-    std::vector<std::uint32_t> count_, slots_, slot_;
+    std::uint32_t stride_ = 1;
+    std::vector<std::uint32_t> cells_, slot_;
     std::vector<std::uint32_t> cell_;  ///< cell of each particle (saved)
     std::vector<std::uint32_t> loaded_;
 };

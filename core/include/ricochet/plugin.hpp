@@ -121,6 +121,9 @@ struct ImageCode {
 struct Candidates {
     std::vector<std::uint32_t> ids;
     std::vector<std::uint8_t> images;
+    /// Pair events later than this are not wanted (the particle has an earlier event of its own, e.g. a cell
+    /// crossing): an interaction may skip candidates that cannot collide by then. Set by the scheduler.
+    double horizon = INFINITY;
     void clear() {
         ids.clear();
         images.clear();
