@@ -5,7 +5,7 @@
 //                  [--no-output] [--repeat R] [--seed S]
 //
 // The state is 4*NX*NY*NZ particles on an FCC lattice (apps/ricochet/generate.hpp). It is equilibrated for
-// E collisions (default 5 per particle), then a fresh Scheduler runs C collisions (default 20 per particle,
+// E collisions (default 5 per particle), then the same Scheduler runs C more collisions (default 20 per particle,
 // or as given; with --per-particle both are multiplied by N) R times; each timed run is printed and the
 // best is summarised. Peak memory is VmHWM from /proc/self/status.
 //
@@ -103,30 +103,36 @@ int main(int argc, char** argv) {
 
     std::printf("# N = %zu, n sigma^3 = %.6g (phi = %.4g), order %s, outputs %s\n", sys.size(), sys.numberDensity(),
                 sys.numberDensity() * M_PI / 6, shuffled ? "shuffled" : "lattice", outputs ? "Thermo" : "none");
-    {
-        Scheduler warm(sys);
-        StopCondition stop;
-        stop.collisions = std::uint64_t(equilibrate);
-        warm.run(stop);
-        std::printf("# equilibrated %llu collisions in %.3g s\n", (unsigned long long)warm.runCollisions(), warm.wallSeconds());
-    }
+    // One scheduler throughout: a fresh one would rebuild cells from positions, and the particles that sit
+    // exactly on a face then all cross at once (a start-up burst that is not what a long run costs).
+    // Its collision and event counts accumulate over run() calls (a stop is counted from the call), so each
+    // timed run is a difference.
+    Scheduler scheduler(sys);
+    StopCondition stop;
+    stop.collisions = std::uint64_t(equilibrate);
+    scheduler.run(stop);
+    std::printf("# equilibrated %llu collisions in %.3g s\n", (unsigned long long)scheduler.runCollisions(),
+                scheduler.wallSeconds());
     // Rates are per second of CPU time of this process (the machine may be shared: wall time counts the
     // time other processes had the core); the wall-clock rate is printed alongside.
     double best = 0, bestEvents = 0, bestWall = 0;
     for (int r = 0; r < repeat; ++r) {
-        Scheduler scheduler(sys);
-        StopCondition stop;
+        const std::uint64_t c0 = scheduler.runCollisions(), e0 = scheduler.runEvents();
         stop.collisions = std::uint64_t(collisions);
         const double cpu0 = cpuSeconds();
         scheduler.run(stop);
+        if (scheduler.runCollisions() == c0) {  // a scheduler whose stop counts from its start: make it absolute
+            stop.collisions = c0 + std::uint64_t(collisions);
+            scheduler.run(stop);
+        }
         const double cpu = cpuSeconds() - cpu0;
-        const double rate = double(scheduler.runCollisions()) / cpu;
-        const double wallRate = double(scheduler.runCollisions()) / scheduler.wallSeconds();
-        const double events = double(scheduler.runEvents()) / double(scheduler.runCollisions());
-        std::printf("run %d: %llu collisions in %.3f s CPU (%.3f s wall): %.4g Mcoll/s (wall %.4g), %.4g ns/collision, "
+        const double done = double(scheduler.runCollisions() - c0);
+        const double rate = done / cpu;
+        const double wallRate = done / scheduler.wallSeconds();
+        const double events = double(scheduler.runEvents() - e0) / done;
+        std::printf("run %d: %.0f collisions in %.3f s CPU (%.3f s wall): %.4g Mcoll/s (wall %.4g), %.4g ns/collision, "
                     "%.4g events/collision\n",
-                    r + 1, (unsigned long long)scheduler.runCollisions(), cpu, scheduler.wallSeconds(), rate / 1e6,
-                    wallRate / 1e6, 1e9 / rate, events);
+                    r + 1, done, cpu, scheduler.wallSeconds(), rate / 1e6, wallRate / 1e6, 1e9 / rate, events);
         if (rate > best) best = rate, bestEvents = events, bestWall = wallRate;
     }
     const long hwm = statusKiB("VmHWM");

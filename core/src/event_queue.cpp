@@ -1,5 +1,6 @@
 #include "ricochet/event_queue.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -22,6 +23,7 @@ void EventQueue::reset(std::uint32_t size, double start, double width, std::uint
     current_ = 0;
     count_ = 0;
     cachedTop_ = kNone;
+    currentSorted_ = false;
 }
 
 std::uint32_t EventQueue::bucketOf(double time) const {
@@ -33,6 +35,17 @@ std::uint32_t EventQueue::bucketOf(double time) const {
 }
 
 void EventQueue::link(std::uint32_t id, std::uint32_t b) {
+    if (b == current_ && currentSorted_) {  // keep the sorted current bucket sorted
+        bucket_[id] = b;
+        std::int32_t before = kNone, after = head_[b];
+        while (after != kNone && this->before(std::uint32_t(after), id)) before = after, after = next_[after];
+        prev_[id] = before;
+        next_[id] = after;
+        if (before != kNone) next_[before] = std::int32_t(id);
+        else head_[b] = std::int32_t(id);
+        if (after != kNone) prev_[after] = std::int32_t(id);
+        return;
+    }
     bucket_[id] = b;
     prev_[id] = kNone;
     next_[id] = head_[b];
@@ -73,6 +86,7 @@ void EventQueue::advanceWindow() {
     for (std::int32_t k = list; k != kNone; k = next_[k]) earliest = std::min(earliest, key_[k]);
     if (std::isfinite(earliest)) start_ = earliest;
     current_ = 0;
+    currentSorted_ = false;
     for (std::int32_t k = list; k != kNone;) {
         std::int32_t following = next_[k];
         link(std::uint32_t(k), bucketOf(key_[k]));
@@ -85,6 +99,7 @@ std::uint32_t EventQueue::top() {
     while (head_[current_] == kNone) {
         if (current_ + 1 < nBuckets_) {
             ++current_;
+            currentSorted_ = false;
             continue;
         }
         advanceWindow();
@@ -98,10 +113,30 @@ std::uint32_t EventQueue::top() {
         }
     }
     std::int32_t best = head_[current_];
-    for (std::int32_t k = next_[best]; k != kNone; k = next_[k])
-        if (before(std::uint32_t(k), std::uint32_t(best))) best = k;
+    if (!currentSorted_) {
+        std::uint32_t length = 1;
+        for (std::int32_t k = next_[best]; k != kNone; k = next_[k], ++length)
+            if (before(std::uint32_t(k), std::uint32_t(best))) best = k;
+        if (length > 32) sortCurrent();  // the head is then `best`
+    }
     cachedTop_ = best;
     return std::uint32_t(best);
+}
+
+void EventQueue::sortCurrent() {
+    scratch_.clear();
+    for (std::int32_t k = head_[current_]; k != kNone; k = next_[k]) scratch_.push_back(k);
+    std::sort(scratch_.begin(), scratch_.end(),
+              [this](std::int32_t a, std::int32_t b) { return before(std::uint32_t(a), std::uint32_t(b)); });
+    std::int32_t previous = kNone;
+    for (std::int32_t k : scratch_) {
+        prev_[k] = previous;
+        if (previous != kNone) next_[previous] = k;
+        previous = k;
+    }
+    next_[previous] = kNone;
+    head_[current_] = scratch_.front();
+    currentSorted_ = true;
 }
 
 }  // namespace ricochet

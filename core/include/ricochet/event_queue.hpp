@@ -31,6 +31,7 @@ private:
     void link(std::uint32_t id, std::uint32_t bucket);
     void unlink(std::uint32_t id);
     void advanceWindow();
+    void sortCurrent();
     bool before(std::uint32_t a, std::uint32_t b) const {
         return key_[a] < key_[b] || (key_[a] == key_[b] && a < b);
     }
@@ -42,6 +43,10 @@ private:
     double start_ = 0, width_ = 1, invWidth_ = 1;
     std::uint32_t nBuckets_ = 1, current_ = 0, count_ = 0;
     std::int32_t cachedTop_ = kNone;
+    /// The current bucket's list is in (time, id) order. Set when a long list was scanned (many events at the
+    /// same time, e.g. a fresh start: otherwise popping m of them costs m^2/2), kept by ordered inserts.
+    bool currentSorted_ = false;
+    std::vector<std::int32_t> scratch_;
 };
 
 }  // namespace ricochet
