@@ -8,6 +8,11 @@ add_library(ricochet_plugins OBJECT
   boundary/lees_edwards.cpp
   dynamics/sllod.cpp
   output/thermo.cpp
-  output/shear.cpp)
+  output/shear.cpp
+  output/velocity_distribution.cpp
+  output/collision_angles.cpp
+  output/energy_loss.cpp
+  output/collision_times.cpp
+  output/trajectory.cpp)
 target_link_libraries(ricochet_plugins PUBLIC ricochet_core)
 set_target_properties(ricochet_plugins PROPERTIES POSITION_INDEPENDENT_CODE ON)

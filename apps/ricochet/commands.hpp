@@ -11,6 +11,7 @@ int init(const std::vector<std::string>& args);
 int run(const std::vector<std::string>& args);
 int info(const std::vector<std::string>& args);
 int plugins(const std::vector<std::string>& args);
+int plot(const std::vector<std::string>& args);
 int edit(const std::vector<std::string>& args);
 int check(const std::vector<std::string>& args);
 

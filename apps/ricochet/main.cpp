@@ -20,6 +20,7 @@ const char* kUsageText =
     "  edit      change a saved state (parameters, plugins, temperature, density) and write a new one\n"
     "  check     validate state files: structure, then physics (overlaps, particles outside the box)\n"
     "  plugins   list the plugins of every kind with their parameters\n"
+    "  plot      PNG figures of the distributions in a results file\n"
     "\n"
     "'ricochet <command> --help' describes each command.\n"
     "exit status: 0 success, 1 run failed, 2 bad command line, 3 bad input file, 130/143 interrupted by SIGINT/SIGTERM\n";
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
         if (command == "run") return run(args);
         if (command == "info") return info(args);
         if (command == "plugins") return plugins(args);
+        if (command == "plot") return plot(args);
         if (command == "edit") return edit(args);
         if (command == "check") return check(args);
     } catch (const ricochet::InputError& e) {

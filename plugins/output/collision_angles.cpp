@@ -1,0 +1,102 @@
+// Output "CollisionAngles": distribution of cos(theta) = r_hat . v_ij / |v_ij| at each collision, against the
+// uncorrelated (isotropic) reference p(cos theta) = 2|cos theta| on [-1, 0] (mean -2/3), and the mean with a
+// blocking error. v_ij is the relative velocity of the partner image that is hit: under Lees-Edwards the
+// image of j across the y boundary moves at v_j + n_y gamma_dot L_y x_hat, so the record's lab velocities are
+// corrected by the image's sliding velocity (n_y follows from the record's nearest-image r_ij and the two
+// positions). Optionally also for the collisions whose contact normal lies near the x-y (shear) plane,
+// |r_hat_z| < plane_threshold, where glancing collisions drive the shear anisotropy. O(1) per collision.
+#include "histogram.hpp"
+
+#include "ricochet/block_average.hpp"
+#include "ricochet/registry.hpp"
+
+namespace ricochet {
+
+class CollisionAngles : public Output {
+public:
+    static const PluginSchema& describe() {
+        static const PluginSchema schema =
+            PluginSchema("Output", "CollisionAngles",
+                         "Distribution of cos(theta) = r_hat.v_ij/|v_ij| at contact against 2|cos theta|; its mean.")
+                .integer("bins", "50", "bins on [-1, 0]", 1, 100000)
+                .real("plane_threshold", "0.25", "",
+                      "also histogram collisions with |r_hat_z| below this (contact normal near the x-y plane); 0: off", 0, 1)
+                .integer("block_collisions", "0", "collisions per averaging block of the mean (0: 5 per particle)", 0)
+                .text("csv_prefix", "./", "CSV files are <csv_prefix>CollisionAngles_<table>.csv; 'none': no CSV");
+        return schema;
+    }
+
+    CollisionAngles(const Config& config, System& system)
+        : sys_(system), bins_(config.integer("bins")), threshold_(config.real("plane_threshold")),
+          block_(config.integer("block_collisions")), csvPrefix_(config.text("csv_prefix")) {
+        reset();
+    }
+
+    const PluginSchema& schema() const override { return describe(); }
+    void save(ConfigWriter& out) const override {
+        out.set("bins", bins_).set("plane_threshold", threshold_).set("block_collisions", block_).set("csv_prefix", csvPrefix_);
+    }
+    unsigned hooks() const override { return Collisions; }
+
+    void onRunStart(double, const RunInfo&) override { reset(); }
+    void onReset() override { reset(); }
+
+    void onCollision(const CollisionRecord& c) override {
+        Vec3 dv = c.viBefore - c.vjBefore;
+        const double sliding = sys_.boundary->slidingVelocity();
+        if (sliding != 0) {
+            // Both particles are at the contact time: r_i - r_j differs from the nearest-image r_ij by n_y L_y.
+            const double Ly = sys_.boundary->length().y();
+            const double ny = std::rint((sys_.particles[c.i].r.y() - sys_.particles[c.j].r.y() - c.rij.y()) / Ly);
+            dv.x() -= ny * sliding;
+        }
+        const double r = c.rij.norm(), v = dv.norm();
+        if (!(r > 0 && v > 0)) return;
+        const double cosine = c.rij.dot(dv) / (r * v);
+        all_.add(cosine);
+        if (threshold_ > 0 && std::abs(c.rij.z()) < threshold_ * r) plane_.add(cosine);
+        sums_[0] += cosine;
+        sums_[1] += 1;
+        if (++inBlock_ >= blockSize_) {
+            sums_.closeBlock();
+            inBlock_ = 0;
+        }
+    }
+
+    void onRunEnd(double, Results& results) override {
+        const std::string header = dist::statePoint(sys_, results, "CollisionAngles");
+        dist::emit(results, "CollisionAngles", dist::tabulate("cos_theta", all_, dist::reference::isotropicContact),
+                   csvPrefix_, header);
+        if (threshold_ > 0)
+            dist::emit(results, "CollisionAngles",
+                       dist::tabulate("cos_theta_xy_plane", plane_, dist::reference::isotropicContact), csvPrefix_,
+                       header + " |r_hat_z|<" + formatDouble(threshold_));
+        const auto e = sums_.estimate([](const std::vector<double>& s) { return std::vector<double>{s[0] / s[1]}; });
+        results.scalar("CollisionAngles", "mean_cos_theta", e.value[0], e.error[0]);
+        results.scalar("CollisionAngles", "mean_cos_theta_reference", -2.0 / 3.0);
+        results.scalar("CollisionAngles", "collisions", all_.total());
+        if (threshold_ > 0) results.scalar("CollisionAngles", "collisions_xy_plane", plane_.total());
+    }
+
+private:
+    void reset() {
+        all_ = dist::Histogram(-1, 0, std::size_t(bins_));
+        plane_ = dist::Histogram(-1, 0, std::size_t(bins_));
+        sums_.resize(2);
+        inBlock_ = 0;
+        blockSize_ = block_ > 0 ? std::uint64_t(block_) : 5 * sys_.size();
+    }
+
+    System& sys_;
+    long long bins_;
+    double threshold_;
+    long long block_;
+    std::string csvPrefix_;
+    dist::Histogram all_, plane_;
+    BlockAverage sums_;
+    std::uint64_t inBlock_ = 0, blockSize_ = 1;
+};
+
+RICOCHET_REGISTER_PLUGIN(Output, CollisionAngles)
+
+}  // namespace ricochet

@@ -1,0 +1,131 @@
+// Output "Trajectory": snapshots of all particles every `interval`, each streamed (virtually: positionAt,
+// nothing is moved) to the snapshot time and wrapped into the box, as extended XYZ, gzip-compressed
+// (.xyz.gz; OVITO and ASE read gzip directly) or plain (.xyz).
+//
+// Header line of each frame:
+//   Lattice="a b c" Properties=species:S:1:pos:R:3:radius:R:1:peculiar_velocity:R:3 pbc="T T T"
+//   Time=<simulated time> box="Lx Ly Lz" le_offset=<d> shear_rate=<gamma_dot>
+// The lattice is the set of periodic images the particles actually see. For a plain periodic box that is the
+// rectangular box. Under Lees-Edwards the image above in y is shifted by the offset d along x, so the image
+// lattice at that instant is a = (Lx,0,0), b = (d',Ly,0), c = (0,0,Lz) with d' = d reduced into [-Lx/2, Lx/2)
+// (b - a spans the same lattice): exactly what a triclinic reader needs to find the right neighbours
+// across the y faces (radial distributions, coordination, bonds). Positions stay in the rectangular box
+// [0,Lx) x [0,Ly) x [0,Lz), which is an equally valid set of representatives of that lattice; the rectangle
+// itself is in `box`, the raw offset d in [0, Lx) in `le_offset`. `cell=box` writes the rectangle as the
+// Lattice instead (nicer pictures, wrong images across y when sheared).
+#include "ricochet/errors.hpp"
+#include "ricochet/registry.hpp"
+#include "ricochet/results.hpp"
+#include "ricochet/system.hpp"
+#include "ricochet/text_util.hpp"
+
+#include <cstdio>
+#include <zlib.h>
+
+namespace ricochet {
+
+class Trajectory : public Output {
+public:
+    static const PluginSchema& describe() {
+        static const PluginSchema schema =
+            PluginSchema("Output", "Trajectory", "Extended XYZ snapshots (gzip) with cell, Lees-Edwards offset, radii, peculiar velocities.")
+                .text("file", "trajectory.xyz.gz", "output file (.gz: gzip-compressed)")
+                .real("interval", "1", "time", "time between snapshots", 0)
+                .integer("max_frames", "0", "stop writing after this many frames per run (0: no limit)", 0)
+                .boolean("append", "false", "append to the file instead of replacing it at the start of a run")
+                .text("cell", "images", "'images': Lattice is the (sheared) image lattice; 'box': the rectangular box");
+        return schema;
+    }
+
+    Trajectory(const Config& config, System& system)
+        : sys_(system), file_(config.text("file")), interval_(config.real("interval")),
+          maxFrames_(config.integer("max_frames")), append_(config.boolean("append")), cell_(config.text("cell")) {
+        if (!(interval_ > 0)) config.fail("interval", "must be positive");
+        if (cell_ != "images" && cell_ != "box") config.fail("cell", "must be 'images' or 'box'");
+    }
+    ~Trajectory() override { close(); }
+
+    const PluginSchema& schema() const override { return describe(); }
+    void save(ConfigWriter& out) const override {
+        out.set("file", file_).set("interval", interval_).set("max_frames", maxFrames_).set("append", append_)
+            .set("cell", cell_);
+    }
+    unsigned hooks() const override { return Samples; }
+    double sampleInterval() const override { return interval_; }
+
+    void onRunStart(double, const RunInfo&) override {
+        close();
+        frames_ = 0;
+        const bool gz = file_.size() > 3 && file_.compare(file_.size() - 3, 3, ".gz") == 0;
+        const std::string mode = std::string(append_ ? "a" : "w") + (gz ? "b6" : "bT");  // T: no compression
+        out_ = gzopen(file_.c_str(), mode.c_str());
+        if (!out_) throw RunError("Trajectory: cannot open " + file_ + " for writing");
+    }
+
+    void onSample(double now) override {
+        if (!out_ || (maxFrames_ > 0 && frames_ >= std::size_t(maxFrames_))) return;
+        const Boundary& box = *sys_.boundary;
+        const Vec3 L = box.length();
+        const double offset = box.slidingVelocity() != 0 ? box.offset(now) : 0.0;
+        double tilt = offset;
+        if (tilt >= 0.5 * L.x()) tilt -= L.x();
+        if (cell_ == "box") tilt = 0;
+        std::string text = std::to_string(sys_.size()) + "\n";
+        char line[512];
+        std::snprintf(line, sizeof line,
+                      "Lattice=\"%s 0 0 %s %s 0 0 0 %s\" Properties=species:S:1:pos:R:3:radius:R:1:peculiar_velocity:R:3 "
+                      "pbc=\"T T T\" Time=%s box=\"%s %s %s\" le_offset=%s shear_rate=%s\n",
+                      formatDouble(L.x()).c_str(), formatDouble(tilt).c_str(), formatDouble(L.y()).c_str(),
+                      formatDouble(L.z()).c_str(), formatDouble(sys_.timeOrigin + now).c_str(), formatDouble(L.x()).c_str(),
+                      formatDouble(L.y()).c_str(), formatDouble(L.z()).c_str(), formatDouble(offset).c_str(),
+                      formatDouble(sys_.dynamics->shearRate()).c_str());
+        text += line;
+        for (const Particle& p : sys_.particles) {
+            const Vec3 V = sys_.dynamics->peculiarVelocity(p, now);
+            Vec3 r = p.positionAt(now);
+            // Wrap: through y first (the x shift of the sliding image), then x and z.
+            for (int guard = 0; guard < 4 && (r.y() >= L.y() || r.y() < 0); ++guard) {
+                const double direction = r.y() >= L.y() ? 1 : -1;
+                r.y() -= direction * L.y();
+                r.x() -= direction * offset;
+            }
+            for (int a : {0, 2}) {
+                r[a] = std::fmod(r[a], L[a]);
+                if (r[a] < 0) r[a] += L[a];
+                if (r[a] >= L[a]) r[a] -= L[a];
+            }
+            const Species& s = sys_.species[p.species];
+            std::snprintf(line, sizeof line, "%s %.10g %.10g %.10g %.10g %.10g %.10g %.10g\n", s.name.c_str(), r.x(), r.y(),
+                          r.z(), 0.5 * s.diameter, V.x(), V.y(), V.z());
+            text += line;
+        }
+        if (gzwrite(out_, text.data(), unsigned(text.size())) != int(text.size()))
+            throw RunError("Trajectory: write to " + file_ + " failed");
+        ++frames_;
+    }
+
+    void onRunEnd(double, Results& results) override {
+        close();
+        results.scalar("Trajectory", "frames", double(frames_));
+        results.text("Trajectory", "file", file_);
+    }
+
+private:
+    void close() {
+        if (out_) gzclose(out_);
+        out_ = nullptr;
+    }
+
+    System& sys_;
+    std::string file_;
+    double interval_;
+    long long maxFrames_;
+    bool append_;
+    std::string cell_;
+    gzFile out_ = nullptr;
+    std::size_t frames_ = 0;
+};
+
+RICOCHET_REGISTER_PLUGIN(Output, Trajectory)
+
+}  // namespace ricochet

@@ -1,0 +1,233 @@
+#!/usr/bin/python3
+"""Plots the distributions in a Ricochet results file against their references.
+
+usage: plot.py RESULTS [-o DIR]
+
+RESULTS is the XML file `ricochet run` writes (<stem>.results.xml, optionally gzip-compressed). For every
+distribution output in it (VelocityDistribution, CollisionAngles, EnergyLoss, CollisionTimes) one PNG is
+written, <DIR>/<stem>.<Section>.png (DIR defaults to the directory of RESULTS), with each histogram as
+points with error bars, its uncorrelated reference as a line, log scale where the tails matter, and the
+state point (N, density, alpha, shear rate) in the title. Prints the files it wrote.
+
+Needs Debian's python3-numpy and python3-matplotlib (hence /usr/bin/python3).
+"""
+import argparse
+import gzip
+import math
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+SECTIONS = ("VelocityDistribution", "CollisionAngles", "EnergyLoss", "CollisionTimes")
+
+# name -> (x label, y label, log y)
+LABELS = {
+    "vx": ("$V_x/\\langle V_x^2\\rangle^{1/2}$", "probability density", True),
+    "vy": ("$V_y/\\langle V_y^2\\rangle^{1/2}$", "probability density", True),
+    "vz": ("$V_z/\\langle V_z^2\\rangle^{1/2}$", "probability density", True),
+    "cos_theta": ("$\\cos\\theta = \\hat r_{ij}\\cdot v_{ij}/|v_{ij}|$", "$p(\\cos\\theta)$", False),
+    "cos_theta_xy_plane": ("$\\cos\\theta$ (contact normal near the x-y plane)", "$p(\\cos\\theta)$", False),
+    "normal_speed2": ("$(\\hat r\\cdot v_{ij})^2/\\langle(\\hat r\\cdot v_{ij})^2\\rangle$", "probability density", True),
+    "normal_speed2_small": ("$(\\hat r\\cdot v_{ij})^2/\\langle\\cdot\\rangle$ (small)", "probability density", False),
+    "energy_loss": ("$\\Delta E/\\langle\\Delta E\\rangle$", "probability density", True),
+    "energy_loss_small": ("$\\Delta E/\\langle\\Delta E\\rangle$ (small losses)", "probability density", False),
+    "free_path": ("$\\lambda/\\langle\\lambda\\rangle$", "probability density", True),
+    "free_path_short": ("$\\lambda/\\langle\\lambda\\rangle$ (short paths)", "probability density", False),
+}
+REFERENCE_NAME = {
+    "VelocityDistribution": "Gaussian",
+    "CollisionAngles": "$2|\\cos\\theta|$ (uncorrelated)",
+    "EnergyLoss": "$e^{-x}$",
+    "CollisionTimes": "Poisson $x^{n-1}e^{-x}/\\Gamma(n)$",
+}
+
+
+def read_results(path):
+    opener = gzip.open if path.endswith(".gz") else open
+    with opener(path, "rb") as f:
+        root = ET.parse(f).getroot()
+    sections = {}
+    for section in root.findall("Section"):
+        tables, scalars = {}, {}
+        for t in section.findall("Table"):
+            columns = t.get("columns").split()
+            values = np.array([float(v) for v in (t.text or "").split()])
+            if values.size:
+                values = values.reshape(-1, len(columns))
+            else:
+                values = np.zeros((0, len(columns)))
+            tables[t.get("name")] = {c: values[:, k] for k, c in enumerate(columns)}
+        for s in section.findall("Scalar"):
+            scalars[s.get("name")] = (float(s.get("value").split()[0]),
+                                      float(s.get("error").split()[0]) if s.get("error") else None)
+        for v in section.findall("Vector"):
+            scalars[v.get("name")] = ([float(x) for x in v.get("value").split()],
+                                      [float(x) for x in v.get("error").split()] if v.get("error") else None)
+        sections[section.get("name")] = {"tables": tables, "scalars": scalars}
+    return sections
+
+
+def fmt(x):
+    return "%g" % x if x is not None and not math.isnan(x) else "?"
+
+
+def title(section, data):
+    sp = data["tables"].get("state_point")
+    text = section
+    if sp is not None and len(sp["particles"]):
+        text += ": N = %d, $n\\sigma^3$ = %s, $\\alpha$ = %s" % (
+            int(sp["particles"][0]), fmt(round(sp["density"][0], 4)), fmt(sp["alpha"][0]))
+        if sp["shear_rate"][0] > 0:
+            text += ", $\\dot\\gamma$ = %s" % fmt(sp["shear_rate"][0])
+    return text
+
+
+def draw(ax, t, label, reference_label, log, colour=None, reference=True):
+    x, p, err, ref = t["x"], t["p"], t["p_err"], t["reference"]
+    keep = t["count"] > 0 if log else np.ones_like(x, dtype=bool)
+    ax.errorbar(x[keep], p[keep], yerr=err[keep], fmt="o", ms=3, lw=0.8, color=colour, label=label)
+    if reference and np.isfinite(ref).any():
+        fine = ref > 0 if log else np.ones_like(x, dtype=bool)
+        ax.plot(x[fine], ref[fine], "-", lw=1.2, color="k" if colour is None else colour, alpha=0.7,
+                label=reference_label)
+    if log:
+        ax.set_yscale("log")
+
+
+def label_axes(ax, name):
+    xl, yl, _ = LABELS.get(name, (name, "probability density", False))
+    ax.set_xlabel(xl)
+    ax.set_ylabel(yl)
+
+
+def plot_velocity(data, fig):
+    axes = fig.subplots(1, 2)
+    for log, ax in zip((False, True), axes):
+        for k, name in enumerate(("vx", "vy", "vz")):
+            if name in data["tables"]:
+                draw(ax, data["tables"][name], name, "Gaussian" if k == 2 else None, log, colour="C%d" % k,
+                     reference=(k == 2))
+        label_axes(ax, "vx")
+        ax.set_xlabel("$V_a/\\langle V_a^2\\rangle^{1/2}$")
+    kurt = data["scalars"].get("excess_kurtosis")
+    if kurt:
+        v, e = kurt
+        e = e or [float("nan")] * 3
+        axes[1].text(0.02, 0.02, "excess kurtosis\n" + "\n".join(
+            "%s: %.4f $\\pm$ %.4f" % (n, a, b) for n, a, b in zip("xyz", v, e)), transform=axes[1].transAxes,
+            fontsize=8, va="bottom")
+    axes[0].legend(fontsize=8)
+
+
+def plot_angles(data, fig):
+    names = [n for n in ("cos_theta", "cos_theta_xy_plane") if n in data["tables"]]
+    axes = fig.subplots(1, 2)
+    for k, name in enumerate(names):
+        draw(axes[0], data["tables"][name], name.replace("_", " "), REFERENCE_NAME["CollisionAngles"] if k == 0 else None,
+             False, colour="C%d" % k, reference=(k == 0))
+        t = data["tables"][name]
+        ratio = np.where(t["reference"] > 0, t["p"] / t["reference"], np.nan)
+        axes[1].errorbar(t["x"], ratio, yerr=np.where(t["reference"] > 0, t["p_err"] / t["reference"], np.nan),
+                         fmt="o", ms=3, lw=0.8, color="C%d" % k, label=name.replace("_", " "))
+    axes[1].axhline(1, color="k", lw=1)
+    label_axes(axes[0], "cos_theta")
+    axes[1].set_xlabel(LABELS["cos_theta"][0])
+    axes[1].set_ylabel("$p(\\cos\\theta)\\,/\\,2|\\cos\\theta|$")
+    mean = data["scalars"].get("mean_cos_theta")
+    if mean:
+        axes[0].text(0.03, 0.04, "$\\langle\\cos\\theta\\rangle$ = %.4f $\\pm$ %.4f (uncorrelated: -2/3)"
+                     % (mean[0], mean[1] or float("nan")), transform=axes[0].transAxes, fontsize=8)
+    for ax in axes:
+        ax.legend(fontsize=8)
+
+
+def plot_grid(section, data, fig, names):
+    names = [n for n in names if n in data["tables"]]
+    cols = 2
+    rows = max(1, (len(names) + cols - 1) // cols)
+    axes = np.atleast_1d(fig.subplots(rows, cols)).ravel()
+    for ax, name in zip(axes, names):
+        log = LABELS.get(name, ("", "", True))[2]
+        draw(ax, data["tables"][name], name.replace("_", " "), REFERENCE_NAME.get(section, "reference"), log)
+        label_axes(ax, name)
+        ax.legend(fontsize=8)
+    for ax in axes[len(names):]:
+        ax.set_visible(False)
+    return axes
+
+
+def plot_times(data, fig):
+    tables = data["tables"]
+    ns = sorted(int(n[5:]) for n in tables if n.startswith("time_") and n[5:].isdigit())
+    axes = np.atleast_1d(fig.subplots(2, 2)).ravel()
+    for k, n in enumerate(ns):
+        draw(axes[0], tables["time_%d" % n], "n = %d" % n, "Poisson" if k == len(ns) - 1 else None, True,
+             colour="C%d" % k)
+    axes[0].set_xlabel("$t/t_{avg}$ (time for n collisions)")
+    axes[0].set_ylabel("$p_n$")
+    axes[0].legend(fontsize=8)
+    if "time_1_short" in tables:
+        draw(axes[1], tables["time_1_short"], "n = 1", "$e^{-x}$", False)
+        axes[1].set_xlabel("$t/t_{avg}$ (short times)")
+        axes[1].set_ylabel("$p_1$")
+        axes[1].legend(fontsize=8)
+    else:
+        axes[1].set_visible(False)
+    for ax, name in zip(axes[2:], ("free_path", "free_path_short")):
+        if name in tables:
+            draw(ax, tables[name], "free path", "exponential", LABELS[name][2])
+            label_axes(ax, name)
+            ax.legend(fontsize=8)
+        else:
+            ax.set_visible(False)
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("results")
+    parser.add_argument("-o", "--output-dir", default=None)
+    args = parser.parse_args(argv)
+    sections = read_results(args.results)
+    out = args.output_dir or os.path.dirname(os.path.abspath(args.results))
+    os.makedirs(out, exist_ok=True)
+    stem = os.path.basename(args.results)
+    for suffix in (".gz", ".xml", ".results"):
+        if stem.endswith(suffix):
+            stem = stem[: -len(suffix)]
+    written = []
+    for section in SECTIONS:
+        if section not in sections:
+            continue
+        data = sections[section]
+        if section == "EnergyLoss":
+            fig = plt.figure(figsize=(10, 4 * (2 if "energy_loss" in data["tables"] else 1)), constrained_layout=True)
+            plot_grid(section, data, fig, ["normal_speed2", "normal_speed2_small", "energy_loss", "energy_loss_small"])
+        elif section == "VelocityDistribution":
+            fig = plt.figure(figsize=(10, 4), constrained_layout=True)
+            plot_velocity(data, fig)
+        elif section == "CollisionAngles":
+            fig = plt.figure(figsize=(10, 4), constrained_layout=True)
+            plot_angles(data, fig)
+        else:
+            fig = plt.figure(figsize=(10, 8), constrained_layout=True)
+            plot_times(data, fig)
+        fig.suptitle(title(section, data))
+        path = os.path.join(out, "%s.%s.png" % (stem, section))
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        written.append(path)
+        print(path)
+    if not written:
+        print("plot.py: %s holds no distribution outputs (%s)" % (args.results, ", ".join(SECTIONS)), file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
