@@ -170,8 +170,9 @@ int run(const std::vector<std::string>& args) {
         double nextSnapshotTime = everyTime > 0 ? system->simTime() + everyTime : INFINITY;
         while (true) {
             StopCondition chunk = stop;
-            if (everyCollisions > 0)
-                chunk.collisions = std::min(stop.collisions, (scheduler.runCollisions() / everyCollisions + 1) * everyCollisions);
+            const std::uint64_t done = scheduler.runCollisions();
+            chunk.collisions = stop.collisions == UINT64_MAX ? UINT64_MAX : stop.collisions - done;
+            if (everyCollisions > 0) chunk.collisions = std::min(chunk.collisions, everyCollisions - done % everyCollisions);
             chunk.time = std::min(stop.time, nextSnapshotTime);
             scheduler.run(chunk, progress);
             const bool finished = scheduler.runCollisions() >= stop.collisions || system->simTime() >= stop.time;

@@ -30,8 +30,10 @@ Scheduler::Scheduler(System& system) : sys_(system) {
     rebaseEvery_ = 64 * std::max<std::uint64_t>(sys_.size(), 1024);
     streams_ = sys_.dynamics->streams();
     sys_.neighbourhood->build();
+    // The scheduler owns the pending events while it lives; exportEvents() hands them back.
     if (sys_.pendingEvents.size() == sys_.size()) restoreEvents();
     else predictAll();
+    sys_.pendingEvents.clear();
     updateNextSystemEvent();
 }
 
@@ -191,6 +193,7 @@ void Scheduler::run(const StopCondition& stop, const std::function<void(const Pr
     RunInfo info;
     info.targetCollisions = stop.collisions == UINT64_MAX ? 0 : stop.collisions;
     info.targetTime = stop.time;
+    const std::uint64_t target = stop.collisions == UINT64_MAX ? UINT64_MAX : runCollisions_ + stop.collisions;
     if (!started_) {  // later calls continue the same run: statistics go on
         started_ = true;
         runStartSimTime_ = sys_.simTime();
@@ -210,7 +213,7 @@ void Scheduler::run(const StopCondition& stop, const std::function<void(const Pr
     };
 
     while (!gStopRequested) {
-        if (runCollisions_ >= stop.collisions) break;
+        if (runCollisions_ >= target) break;
         const std::uint32_t i = queue_.top();
         const double particleTime = queue_.time(i);
         double sampleTime = INFINITY;

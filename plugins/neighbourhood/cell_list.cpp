@@ -41,6 +41,10 @@ public:
             width_[a] = L[a] / n_[a];
         }
         const std::size_t cells = std::size_t(n_[0]) * n_[1] * n_[2];
+        // Membership, in order of preference: the saved one (a state with events), the one this list already
+        // tracks (a new scheduler on the same system), the positions (a new or edited state). Positions are
+        // last because a particle that has just crossed a face may round back into the cell it left.
+        if (loaded_.empty() && built_ && cell_.size() == sys_.size()) loaded_ = cell_;
         cell_.assign(sys_.size(), 0);
         for (std::uint32_t i = 0; i < sys_.size(); ++i) {
             std::uint32_t c = loaded_.empty() ? cellOfPosition(sys_.particles[i].r) : loaded_[i];
@@ -48,6 +52,7 @@ public:
             cell_[i] = c;
         }
         loaded_.clear();
+        built_ = true;
         // Capacity per cell: the fullest cell, rounded up to a multiple of 4 with some room to spare (a cell
         // that fills up later doubles the capacity of all: rare, O(cells)).
         std::vector<std::uint32_t> fill(cells, 0);
@@ -131,8 +136,9 @@ public:
     }
 
     void saveParticleState(ptree& element) const override {
+        const std::vector<std::uint32_t>& cells = built_ ? cell_ : loaded_;  // loaded but never built: as read
         std::string text = "\n";
-        for (std::size_t i = 0; i < cell_.size(); ++i) text += std::to_string(cell_[i]) + ((i + 1) % 16 ? " " : "\n");
+        for (std::size_t i = 0; i < cells.size(); ++i) text += std::to_string(cells[i]) + ((i + 1) % 16 ? " " : "\n");
         element.add("Cells", text + "\n");
     }
 
@@ -150,7 +156,10 @@ public:
             throw InputError(where + "<Cells>: expected " + std::to_string(sys_.size()) + " cell indices, read " + std::to_string(loaded_.size()));
     }
 
-    void forgetParticleState() override { loaded_.clear(); }
+    void forgetParticleState() override {
+        loaded_.clear();
+        built_ = false;
+    }
 
 private:
     static void wrapIndex(int& k, int& image, int n) {
@@ -204,6 +213,7 @@ private:
     std::vector<std::uint32_t> cells_, slot_;
     std::vector<std::uint32_t> cell_;  ///< cell of each particle (saved)
     std::vector<std::uint32_t> loaded_;
+    bool built_ = false;
 };
 
 RICOCHET_REGISTER_PLUGIN(Neighbourhood, CellList)

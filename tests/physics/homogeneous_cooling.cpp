@@ -35,7 +35,7 @@ BOOST_AUTO_TEST_CASE(haff_law_in_collisions_per_particle) {
     int points = 0;
     for (int k = 1; k <= 24; ++k) {
         StopCondition stop;
-        stop.collisions = std::uint64_t(0.5 * n / 2 * k);  // cumulative: 0.5 collisions per particle per step
+        stop.collisions = std::uint64_t(0.5 * n / 2 * k) - scheduler.runCollisions();  // 0.5 per particle per step
         scheduler.run(stop);
         const double tau = 2.0 * double(scheduler.runCollisions()) / n;
         const double T = 2 * test::kineticEnergy(*sys) / (3 * n);

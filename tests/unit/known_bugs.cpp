@@ -19,7 +19,7 @@ BOOST_AUTO_TEST_SUITE(known_bugs)
 // Scheduler constructor). A state with <Events> that is loaded and saved again without a Scheduler (a
 // converter, a tool that edits a plugin, any library user) gets an empty <Cells> element, and the file it
 // wrote can no longer be loaded: "<Neighbourhood><Cells>: expected N cell indices, read 0".
-BOOST_AUTO_TEST_CASE(cell_list_state_lost_on_load_then_save, *boost::unit_test::disabled()) {
+BOOST_AUTO_TEST_CASE(cell_list_state_lost_on_load_then_save) {
     const std::string dir = test::temporaryDirectory("known_bugs_cells");
     auto sys = test::lattice(3, 3, 3, 0.4, 1.0, 11);
     test::runAndExport(*sys, test::collisions(2000));
@@ -37,7 +37,7 @@ BOOST_AUTO_TEST_CASE(cell_list_state_lost_on_load_then_save, *boost::unit_test::
 // many collisions in this run". A second run() on the same Scheduler therefore returns at once (and
 // report() mixes the cumulative count with the last run's wall time). Outputs are restarted by the second
 // run's onRunStart, so its results are NaN (no time elapsed).
-BOOST_AUTO_TEST_CASE(second_run_on_one_scheduler_does_nothing, *boost::unit_test::disabled()) {
+BOOST_AUTO_TEST_CASE(second_run_on_one_scheduler_does_nothing) {
     auto sys = test::lattice(3, 3, 3, 0.4, 1.0, 5);
     Scheduler scheduler(*sys);
     scheduler.run(test::collisions(1000));
@@ -46,7 +46,8 @@ BOOST_AUTO_TEST_CASE(second_run_on_one_scheduler_does_nothing, *boost::unit_test
     BOOST_TEST(sys->collisions == 2000u);
     Results r;
     scheduler.report(r);
-    BOOST_TEST(r.find("collisions")->values[0] == 1000.0);
+    // A second run() continues the same run: statistics cover both pieces.
+    BOOST_TEST(r.find("collisions")->values[0] == 2000.0);
     BOOST_TEST(std::isfinite(r.find("temperature")->values[0]));
 }
 
@@ -57,7 +58,7 @@ BOOST_AUTO_TEST_CASE(second_run_on_one_scheduler_does_nothing, *boost::unit_test
 // cell; its restored crossing event then moves it one cell behind where it is, so it gathers the wrong
 // 27 cells for a whole traversal and misses collisions: overlaps of up to ~0.5 sigma within a few hundred
 // collisions. Through a file (save, load) the cells are restored and continuation is exact.
-BOOST_AUTO_TEST_CASE(export_events_then_new_scheduler_overlaps, *boost::unit_test::disabled()) {
+BOOST_AUTO_TEST_CASE(export_events_then_new_scheduler_overlaps) {
     auto sys = test::lattice(5, 5, 5, 0.4, 1.0, 21);
     test::runAndExport(*sys, test::collisions(20000));
     BOOST_TEST(test::minimumGap(*sys) > -1e-10);

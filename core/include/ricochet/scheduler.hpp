@@ -14,7 +14,7 @@ namespace ricochet {
 class Results;
 
 struct StopCondition {
-    std::uint64_t collisions = UINT64_MAX;  ///< stop after this many collisions in this run
+    std::uint64_t collisions = UINT64_MAX;  ///< stop after this many more collisions
     double time = INFINITY;                 ///< stop at this absolute simulated time
 };
 
@@ -27,8 +27,8 @@ class Scheduler {
 public:
     explicit Scheduler(System& system);
 
-    /// Runs until the stop condition (collisions counted from the first call). Calling it again continues
-    /// the same run: statistics go on, so a run in chunks equals a run in one go.
+    /// Runs until the stop condition (stop.collisions more collisions, or the absolute time stop.time).
+    /// Calling it again continues the same run: statistics go on, so a run in chunks equals a run in one go.
     /// `progress` is called about once per second of wall time.
     void run(const StopCondition& stop, const std::function<void(const Progress&)>& progress = {});
     /// Run-level results (counts, timings) and every output's.
