@@ -3,6 +3,10 @@
 add_library(ricochet_plugins OBJECT
   boundary/periodic.cpp
   dynamics/newtonian.cpp
+  dynamics/sheared_samples.cpp
+  interaction/none.cpp
+  neighbourhood/none.cpp
+  system/enskog_dsmc.cpp
   interaction/hard_sphere.cpp
   neighbourhood/cell_list.cpp
   boundary/lees_edwards.cpp

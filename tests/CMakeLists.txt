@@ -7,13 +7,14 @@ file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(unit_tests ${UNIT_SOURCES} support/unit_main.cpp support/test_support.cpp)
 target_link_libraries(unit_tests PRIVATE ricochet_plugins ricochet_core Boost::unit_test_framework)
 target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${PROJECT_SOURCE_DIR}/apps/ricochet)
-target_sources(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/ricochet/generate.cpp)
+target_sources(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/ricochet/generate.cpp ${PROJECT_SOURCE_DIR}/apps/ricochet/generate_dsmc.cpp)
 add_test(NAME unit COMMAND unit_tests --log_level=test_suite --report_level=short)
 set_tests_properties(unit PROPERTIES LABELS "unit")
 
 # Physics validation: one executable, one ctest per suite so they run in parallel and can be picked.
 file(GLOB PHYSICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.cpp)
-add_executable(physics_tests ${PHYSICS_SOURCES} support/physics_main.cpp support/test_support.cpp ${PROJECT_SOURCE_DIR}/apps/ricochet/generate.cpp)
+add_executable(physics_tests ${PHYSICS_SOURCES} support/physics_main.cpp support/test_support.cpp ${PROJECT_SOURCE_DIR}/apps/ricochet/generate.cpp
+  ${PROJECT_SOURCE_DIR}/apps/ricochet/generate_dsmc.cpp)
 target_link_libraries(physics_tests PRIVATE ricochet_plugins ricochet_core Boost::unit_test_framework)
 target_include_directories(physics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${PROJECT_SOURCE_DIR}/apps/ricochet)
 foreach(src ${PHYSICS_SOURCES})

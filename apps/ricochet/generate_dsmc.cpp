@@ -52,7 +52,8 @@ std::unique_ptr<System> makeDsmcState(const DsmcSpec& spec) {
     addPlugin(sys, "Dynamics", "ShearedSamples", {{"shear_rate", formatDouble(spec.shearRate)}});
     addPlugin(sys, "Interaction", "None", {});
     addPlugin(sys, "Neighbourhood", "None", {});
-    addPlugin(sys, "SystemEvent", "EnskogDSMC", {{"alpha", formatDouble(spec.alpha)}});
+    addPlugin(sys, "SystemEvent", "EnskogDSMC",
+              {{"alpha", formatDouble(spec.alpha)}, {"max_candidates", formatDouble(spec.maxCandidates)}, {"dt", formatDouble(spec.dt)}});
     addPlugin(sys, "Output", spec.shearRate > 0 ? "Shear" : "Thermo", {});
     return system;
 }

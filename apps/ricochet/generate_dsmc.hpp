@@ -13,6 +13,8 @@ struct DsmcSpec {
     double alpha = 1;
     double shearRate = 0;  ///< > 0: the Shear output, else Thermo
     std::uint64_t seed = 1;
+    double maxCandidates = 5;  ///< EnskogDSMC max_candidates (N P_max / 2 per step when dt = 0)
+    double dt = 0;             ///< EnskogDSMC dt (0: automatic)
     Species species{"A", 1, 1};
 };
 

@@ -1,0 +1,38 @@
+// Neighbourhood "None": no candidate partners and no events of its own, for scenes without pair events
+// (DSMC velocity samples, system/enskog_dsmc.cpp).
+#include "ricochet/registry.hpp"
+#include "ricochet/system.hpp"
+
+namespace ricochet {
+
+class NoNeighbourhood : public Neighbourhood {
+public:
+    static const PluginSchema& describe() {
+        static const PluginSchema schema("Neighbourhood", "None",
+                                         "No candidate partners, no events (scenes without pair events, e.g. DSMC).");
+        return schema;
+    }
+    NoNeighbourhood(const Config&, System&) {}
+    const PluginSchema& schema() const override { return describe(); }
+    void save(ConfigWriter&) const override {}
+
+    void build() override {}
+    void gather(std::uint32_t, double, Candidates&) const override {}
+    double nextEvent(std::uint32_t, double, std::uint32_t& data) const override {
+        // "Never", but finite: the event queue caches its top only among finite times, and with every entry
+        // at +inf each pop would scan all N of them (O(N) per system event). At 1e300 the queue finds its top
+        // once and keeps it; the time is never reached (and would be a no-op: execute() changes nothing).
+        data = 0;
+        return kNever;
+    }
+    bool execute(std::uint32_t, std::uint32_t, double) override { return false; }
+    void saveParticleState(ptree&) const override {}
+    void loadParticleState(const ptree&, const std::string&) override {}
+    void forgetParticleState() override {}
+
+    static constexpr double kNever = 1e300;
+};
+
+RICOCHET_REGISTER_PLUGIN(Neighbourhood, NoNeighbourhood)
+
+}  // namespace ricochet
