@@ -48,11 +48,13 @@ public:
         Vec3 dr = a.r - b.r;
         Vec3 dv = a.v - b.v;
         sys_.boundary->minimumImage(dr, dv, now);
-        const double rv = dr.dot(dv);
+        const double rv = (dr.x() * dv.x() + dr.y() * dv.y()) + dr.z() * dv.z();
         if (!(rv < 0)) return false;  // receding within round-off: no collision
+        const double r2 = (dr.x() * dr.x() + dr.y() * dr.y()) + dr.z() * dr.z();
+        const double sigma2 = sigma2_[a.species * sys_.species.size() + b.species];
+        if (r2 - sigma2 <= 0 && !resolvable(rv, r2, a.v, b.v)) return false;
         const double mi = sys_.species[a.species].mass, mj = sys_.species[b.species].mass;
         const double mu = mi * mj / (mi + mj);
-        const double r2 = dr.squaredNorm();
         rec.time = now;
         rec.i = i;
         rec.j = j;
@@ -70,6 +72,17 @@ public:
     }
 
 private:
+    /// At contact, an approach slower than this fraction of the particles' speeds cannot be resolved: the
+    /// impulse would be lost to rounding of the velocities, and the pair would "collide" again at once,
+    /// for ever (a run whose clock stops while collisions go on). Such a pair is treated as not approaching;
+    /// prediction and execution apply the same test to the same numbers, so they never disagree.
+    static constexpr double kResolution = 1e-12;
+    static bool resolvable(double rv, double r2, const Vec3& vi, const Vec3& vj) {
+        const double speed2 = ((vi.x() * vi.x() + vi.y() * vi.y()) + vi.z() * vi.z()) +
+                              ((vj.x() * vj.x() + vj.y() * vj.y()) + vj.z() * vj.z());
+        return rv * rv > kResolution * kResolution * r2 * speed2;
+    }
+
     template <bool Monodisperse>
     PairEvent predictImpl(std::uint32_t i, const Candidates& c, double now) const {
         const Particle* particles = sys_.particles.data();
@@ -106,9 +119,12 @@ private:
             const double rv = (dx * ux + dy * uy) + dz * uz;
             if (!(rv < 0)) continue;  // receding or at rest relative to each other
             const double sigma2 = Monodisperse ? sigma2Row[0] : sigma2Row[pj.species];
-            const double gap = ((dx * dx + dy * dy) + dz * dz) - sigma2;
+            const double r2 = (dx * dx + dy * dy) + dz * dz;
+            const double gap = r2 - sigma2;
             double dt = 0;
-            if (gap > 0) {
+            if (gap <= 0) {
+                if (!resolvable(rv, r2, pi.v, pj.v)) continue;  // see resolvable()
+            } else {
                 // dt = gap / (-rv + sqrt(disc)) >= gap / (-2 rv): a pair that cannot beat the best so far
                 // is dropped before the square root and division (the margin covers their rounding, so the
                 // skipped pairs are exactly those whose time would come out later than, or at worst equal

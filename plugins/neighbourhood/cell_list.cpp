@@ -1,6 +1,11 @@
 // Neighbourhood "CellList": a grid of cells at least one interaction range wide; each particle sees the 27
 // cells around its own. Leaving a cell is an event of the particle (lazy: only the particle that crosses
 // is streamed). Cell membership is saved with a live state so a continuation is exact.
+//
+// Sliding (Lees-Edwards) images: a particle in the top or bottom row of cells sees, across the y boundary, the
+// image row displaced by the offset delta(t). It looks at a strip of four cells there, wide enough for every
+// offset until delta reaches the next multiple of the cell width; at that moment its neighbourhood changes
+// without it moving, so that moment is one of its events ("strip refresh") and it is re-predicted.
 #include "ricochet/registry.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
@@ -27,8 +32,7 @@ public:
 
     void build() override {
         const Vec3& L = sys_.boundary->length();
-        if (sys_.boundary->slidingVelocity() != 0)
-            throw InputError("CellList: sliding (Lees-Edwards) images are not supported by this neighbourhood yet");
+        sliding_ = sys_.boundary->slidingVelocity() != 0;
         // Very dilute systems would need an enormous grid: keep it at no more than ~2 cells per particle.
         const double sparse = std::cbrt(sys_.volume() / (2.0 * double(sys_.size())));
         const double width = std::max({sys_.interaction->range(), minWidth_, sparse});
@@ -40,6 +44,9 @@ public:
                                  formatDouble(width) + " (at least 3 are needed, i.e. L >= 3 sigma_max); use more particles");
             width_[a] = L[a] / n_[a];
         }
+        if (sliding_ && n_[0] < 4)
+            throw InputError("CellList: with Lees-Edwards images the box needs at least 4 cells along x (L_x = " +
+                             formatDouble(L.x()) + " holds " + std::to_string(n_[0]) + "); use more particles along x");
         const std::size_t cells = std::size_t(n_[0]) * n_[1] * n_[2];
         // Membership, in order of preference: the saved one (a state with events), the one this list already
         // tracks (a new scheduler on the same system), the positions (a new or edited state). Positions are
@@ -61,7 +68,7 @@ public:
         layout(std::max<std::uint32_t>(7, (fullest + 1) | 3u));  // count + ids: a multiple of 4 words
     }
 
-    void gather(std::uint32_t i, double, Candidates& out) const override {
+    void gather(std::uint32_t i, double now, Candidates& out) const override {
         // The 27 cells around i's own, as nine runs of three cells along x. Each partner's hot record is
         // prefetched here, so the interaction finds it in cache when it predicts.
         const Particle* particles = sys_.particles.data();
@@ -81,6 +88,10 @@ public:
                 int y = k[1] + dy, ny = 0;
                 wrapIndex(y, ny, n_[1]);
                 const std::size_t row = std::size_t(n_[0]) * std::size_t(y + n_[1] * z);
+                if (sliding_ && ny != 0) {
+                    gatherStrip(i, k[0], ny, nz, row, now, out);
+                    continue;
+                }
                 for (int d = 0; d < 3; ++d) {
                     const std::uint32_t* block = cells + (row + std::size_t(xs[d])) * stride;
                     const std::uint8_t image = ImageCode::pack(nxs[d], ny, nz);
@@ -112,10 +123,19 @@ public:
                 data = std::uint32_t(2 * a + (v > 0 ? 1 : 0));
             }
         }
+        if (sliding_ && (k[1] == 0 || k[1] == n_[1] - 1)) {
+            const double refresh = now + (double(stripShift(now) + 1) * width_[0] - sys_.boundary->offset(now)) /
+                                             sys_.boundary->slidingVelocity();
+            if (refresh < best) {
+                best = refresh;
+                data = kStripRefresh;
+            }
+        }
         return best;
     }
 
     bool execute(std::uint32_t i, std::uint32_t data, double now) override {
+        if (data == kStripRefresh) return false;  // nothing moves: the particle is only re-predicted
         Particle& p = sys_.particles[i];
         p.streamTo(now);
         const int axis = int(data / 2);
@@ -130,6 +150,8 @@ public:
             k[axis] = n_[axis] - 1;
             sys_.boundary->wrap(p, axis, -1, now);
         }
+        if (axis == 1 && sliding_ && (k[1] == 0 || k[1] == n_[1] - 1) && (direction > 0) == (k[1] == 0))
+            k[0] = std::clamp(int(std::floor(p.r.x() / width_[0])), 0, n_[0] - 1);  // wrapped: x moved by the offset
         remove(i);
         insert(i, std::uint32_t(index(k[0], k[1], k[2])));
         return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
@@ -162,6 +184,35 @@ public:
     }
 
 private:
+    static constexpr std::uint32_t kStripRefresh = 6;
+
+    /// Whole cell widths in the offset now; a hair of tolerance so that at a refresh, landing a rounding
+    /// error short of the multiple still counts as having reached it (no zero-time refresh loops).
+    int stripShift(double now) const {
+        return int(std::floor(sys_.boundary->offset(now) / width_[0] + 1e-9));
+    }
+
+    /// Across the y boundary (image ny = +1: x_j + delta; ny = -1: x_j - delta) the four cells whose images can
+    /// come within one cell of i's column before delta reaches the next multiple of the cell width.
+    void gatherStrip(std::uint32_t i, int kx, int ny, int nz, std::size_t row, double now, Candidates& out) const {
+        const Particle* particles = sys_.particles.data();
+        const int shift = stripShift(now);
+        const int first = ny > 0 ? kx - 2 - shift : kx - 1 + shift;
+        for (int d = 0; d < 4; ++d) {
+            const int raw = first + d;
+            const int c = ((raw % n_[0]) + n_[0]) % n_[0];
+            const int nx = (raw - c) / n_[0];
+            const std::uint32_t* block = cells_.data() + (row + std::size_t(c)) * stride_;
+            const std::uint8_t image = ImageCode::pack(nx, ny, nz);
+            for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
+                const std::uint32_t j = block[s];
+                if (j == i) continue;
+                __builtin_prefetch(particles + j);
+                out.add(j, image);
+            }
+        }
+    }
+
     static void wrapIndex(int& k, int& image, int n) {
         if (k < 0) k += n, image = -1;
         else if (k >= n) k -= n, image = 1;
@@ -214,6 +265,7 @@ private:
     std::vector<std::uint32_t> cell_;  ///< cell of each particle (saved)
     std::vector<std::uint32_t> loaded_;
     bool built_ = false;
+    bool sliding_ = false;
 };
 
 RICOCHET_REGISTER_PLUGIN(Neighbourhood, CellList)
