@@ -42,12 +42,14 @@ def reference():
     return table
 
 
-def run_point(ricochet, rho, alpha, cells, equilibrate, production, seed, workdir):
-    tag = f"rho{rho}_a{alpha}"
+def run_point(ricochet, rho, alpha, cells, equilibrate, production, seed, workdir, dsmc=0):
+    """One state point by MD (dsmc = 0) or by DSMC of the Enskog equation with `dsmc` samples."""
+    tag = f"rho{rho}_a{alpha}" + (f"_dsmc{dsmc}" if dsmc else "")
     start = os.path.join(workdir, tag + ".start.xml.gz")
     steady = os.path.join(workdir, tag + ".steady.xml.gz")
     summary = os.path.join(workdir, tag + ".json")
-    subprocess.run([ricochet, "init", "--cells", cells, "--density", str(rho), "--alpha", str(alpha),
+    size = ["--dsmc", "--samples", str(dsmc)] if dsmc else ["--cells", cells]
+    subprocess.run([ricochet, "init", *size, "--density", str(rho), "--alpha", str(alpha),
                     "--shear-rate", "1", "--seed", str(seed), "-o", start], check=True, stdout=subprocess.DEVNULL)
     subprocess.run([ricochet, "run", start, "--collisions", str(int(equilibrate)), "-o", steady, "-q"], check=True)
     subprocess.run([ricochet, "run", steady, "--collisions", str(int(production)), "--summary", summary,
@@ -75,19 +77,23 @@ def main():
     parser.add_argument("--production", type=float, default=4e6, help="collisions averaged")
     parser.add_argument("--seed", type=int, default=7)
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--dsmc", type=int, default=0,
+                        help="also run DSMC of the Enskog equation with this many samples (adds DSMC columns)")
     args = parser.parse_args()
 
     densities = [float(x) for x in args.densities.split(",")]
     alphas = [float(x) for x in args.alphas.split(",")]
     ref = reference()
     points = [(rho, alpha) for rho in densities for alpha in alphas]
-    results = {}
+    results, dsmc_results = {}, {}
     with tempfile.TemporaryDirectory() as workdir, concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+        methods = [0] + ([args.dsmc] if args.dsmc else [])
         futures = {pool.submit(run_point, args.ricochet, rho, alpha, args.cells, args.equilibrate, args.production,
-                               args.seed, workdir): (rho, alpha) for rho, alpha in points}
+                               args.seed, workdir, m): (rho, alpha, m) for rho, alpha in points for m in methods}
         for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
-            results[futures[future]] = future.result()
-            print(f"{done}/{len(points)} state points done", file=sys.stderr)
+            rho, alpha, m = futures[future]
+            (dsmc_results if m else results)[(rho, alpha)] = future.result()
+            print(f"{done}/{len(futures)} runs done", file=sys.stderr)
 
     n = 4 * math.prod(int(c) for c in args.cells.split(","))
     print("# Validation: sheared inelastic hard spheres\n")
@@ -114,6 +120,20 @@ def main():
                  fmt(*get("normal_stress_out_of_plane")), fmt(*get("mean_free_time"))]
         steady = "" if r.get("steady_state", 1) == 1 else " (not steady)"
         print(f"| {rho:g} | {alpha:g}{steady} | " + " | ".join(cells) + " |")
+    if dsmc_results:
+        print(f"\n## MD and DSMC of the Enskog equation side by side\n")
+        print(f"DSMC with {args.dsmc} velocity samples, same run lengths in collisions, same seed. Enskog theory "
+              "misses the velocity correlations of dense, strongly inelastic flow, so DSMC falls below MD there.\n")
+        print("| ρ | α | η* MD | η* DSMC | η* reference | T* MD | T* DSMC | Z MD | Z DSMC | γ̇ t_mft MD | γ̇ t_mft DSMC | MD coll/s | DSMC coll/s |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for rho, alpha in points:
+            md, ds = results[(rho, alpha)], dsmc_results[(rho, alpha)]
+            rr = ref.get((rho, alpha))
+            ref_text = f"{float(rr['eta_stress']):.4g}" if rr else ""
+            pair = lambda key: [fmt(md.get(key), md.get(key + "_err")), fmt(ds.get(key), ds.get(key + "_err"))]
+            cells = (pair("viscosity_stress") + [ref_text] + pair("temperature") + pair("compressibility_factor") +
+                     pair("mean_free_time") + [f"{md['collisions_per_second']:.3g}", f"{ds['collisions_per_second']:.3g}"])
+            print(f"| {rho:g} | {alpha:g} | " + " | ".join(cells) + " |")
     deviations = []
     for (rho, alpha), rr in ref.items():
         if (rho, alpha) in results:
