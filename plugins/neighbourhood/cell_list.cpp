@@ -3,9 +3,9 @@
 // is streamed). Cell membership is saved with a live state so a continuation is exact.
 //
 // Sliding (Lees-Edwards) images: a particle in the top or bottom row of cells sees, across the y boundary, the
-// image row displaced by the offset delta(t). It looks at a strip of four cells there, wide enough for every
-// offset until delta reaches the next multiple of the cell width; at that moment its neighbourhood changes
-// without it moving, so that moment is one of its events ("strip refresh") and it is re-predicted.
+// image row displaced by the offset delta(t). It looks at a strip of cells there wide enough for every offset
+// until delta has moved on by kStripSlack cell widths; then its neighbourhood changes without it moving, so
+// that moment is one of its events ("strip refresh") and it is re-predicted.
 #include "ricochet/registry.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
@@ -44,8 +44,9 @@ public:
                                  formatDouble(width) + " (at least 3 are needed, i.e. L >= 3 sigma_max); use more particles");
             width_[a] = L[a] / n_[a];
         }
-        if (sliding_ && n_[0] < 4)
-            throw InputError("CellList: with Lees-Edwards images the box needs at least 4 cells along x (L_x = " +
+        if (sliding_ && n_[0] < 3 + kStripSlack)
+            throw InputError("CellList: with Lees-Edwards images the box needs at least " + std::to_string(3 + kStripSlack) +
+                             " cells along x (L_x = " +
                              formatDouble(L.x()) + " holds " + std::to_string(n_[0]) + "); use more particles along x");
         const std::size_t cells = std::size_t(n_[0]) * n_[1] * n_[2];
         // Membership, in order of preference: the saved one (a state with events), the one this list already
@@ -124,7 +125,7 @@ public:
             }
         }
         if (sliding_ && (k[1] == 0 || k[1] == n_[1] - 1)) {
-            const double refresh = now + (double(stripShift(now) + 1) * width_[0] - sys_.boundary->offset(now)) /
+            const double refresh = now + (double(stripShift(now) + kStripSlack) * width_[0] - sys_.boundary->offset(now)) /
                                              sys_.boundary->slidingVelocity();
             if (refresh < best) {
                 best = refresh;
@@ -185,6 +186,9 @@ public:
 
 private:
     static constexpr std::uint32_t kStripRefresh = 6;
+    /// The strip is valid while the offset moves this many cell widths: wider strips cost more candidates
+    /// per prediction across the boundary, narrower ones more refresh events. 2 measured best (doc/performance.md).
+    static constexpr int kStripSlack = 2;
 
     /// Whole cell widths in the offset now; a hair of tolerance so that at a refresh, landing a rounding
     /// error short of the multiple still counts as having reached it (no zero-time refresh loops).
@@ -192,13 +196,13 @@ private:
         return int(std::floor(sys_.boundary->offset(now) / width_[0] + 1e-9));
     }
 
-    /// Across the y boundary (image ny = +1: x_j + delta; ny = -1: x_j - delta) the four cells whose images can
-    /// come within one cell of i's column before delta reaches the next multiple of the cell width.
+    /// Across the y boundary (image ny = +1: x_j + delta; ny = -1: x_j - delta) the 3 + kStripSlack cells whose
+    /// images can come within one cell of i's column before delta has moved on by kStripSlack cell widths.
     void gatherStrip(std::uint32_t i, int kx, int ny, int nz, std::size_t row, double now, Candidates& out) const {
         const Particle* particles = sys_.particles.data();
         const int shift = stripShift(now);
-        const int first = ny > 0 ? kx - 2 - shift : kx - 1 + shift;
-        for (int d = 0; d < 4; ++d) {
+        const int first = ny > 0 ? kx - 1 - kStripSlack - shift : kx - 1 + shift;
+        for (int d = 0; d < 3 + kStripSlack; ++d) {
             const int raw = first + d;
             const int c = ((raw % n_[0]) + n_[0]) % n_[0];
             const int nx = (raw - c) / n_[0];
