@@ -1,9 +1,8 @@
 // Output "CollisionAngles": distribution of cos(theta) = r_hat . v_ij / |v_ij| at each collision, against the
 // uncorrelated (isotropic) reference p(cos theta) = 2|cos theta| on [-1, 0] (mean -2/3), and the mean with a
-// blocking error. v_ij is the relative velocity of the partner image that is hit: under Lees-Edwards the
-// image of j across the y boundary moves at v_j + n_y gamma_dot L_y x_hat, so the record's lab velocities are
-// corrected by the image's sliding velocity (n_y follows from the record's nearest-image r_ij and the two
-// positions). Optionally also for the collisions whose contact normal lies near the x-y (shear) plane,
+// blocking error. v_ij is the relative velocity of the partner image that is hit, formed from peculiar
+// velocities as V_i - V_j + gamma_dot r_ij,y x_hat (r_ij the nearest-image contact vector), which is right for
+// Lees-Edwards MD and for DSMC samples alike. Optionally also for the collisions whose contact normal lies near the x-y (shear) plane,
 // |r_hat_z| < plane_threshold, where glancing collisions drive the shear anisotropy. O(1) per collision.
 #include "histogram.hpp"
 
@@ -42,14 +41,12 @@ public:
     void onReset() override { reset(); }
 
     void onCollision(const CollisionRecord& c) override {
-        Vec3 dv = c.viBefore - c.vjBefore;
-        const double sliding = sys_.boundary->slidingVelocity();
-        if (sliding != 0) {
-            // Both particles are at the contact time: r_i - r_j differs from the nearest-image r_ij by n_y L_y.
-            const double Ly = sys_.boundary->length().y();
-            const double ny = std::rint((sys_.particles[c.i].r.y() - sys_.particles[c.j].r.y() - c.rij.y()) / Ly);
-            dv.x() -= ny * sliding;
-        }
+        // Relative velocity at contact from peculiar velocities: V_i - V_j + gamma_dot r_ij,y x_hat. For SLLOD
+        // MD this equals the lab difference corrected by the sliding image velocity; for DSMC samples (which
+        // have no positions) it is the shifted relative velocity g of the Enskog collision.
+        const Dynamics& dyn = *sys_.dynamics;
+        Vec3 dv = dyn.peculiar(c.viBefore, sys_.particles[c.i].r) - dyn.peculiar(c.vjBefore, sys_.particles[c.j].r);
+        dv.x() += dyn.shearRate() * c.rij.y();
         const double r = c.rij.norm(), v = dv.norm();
         if (!(r > 0 && v > 0)) return;
         const double cosine = c.rij.dot(dv) / (r * v);
