@@ -54,7 +54,7 @@ int init(const std::vector<std::string>& args) {
         ("mass", po::value<double>()->default_value(1.0), "particle mass")
         ("diameter", po::value<double>()->default_value(1.0), "particle diameter sigma")
         ("species", po::value<std::string>(), "mixture NAME:MASS:DIAMETER:FRACTION,... (replaces --mass/--diameter)")
-        ("seed", po::value<std::uint64_t>()->default_value(1), "random seed (velocities, and any later randomness)")
+        ("seed", po::value<long long>()->default_value(1), "random seed (velocities, and any later randomness)")
         ("add-output", po::value<std::vector<std::string>>()->composing(),
          "add an output plugin TYPE[:name=value,...] besides the default one (repeatable)")
         ("output,o", po::value<std::string>()->required(), "state file to write (.xml.gz, or .xml uncompressed)");
@@ -64,6 +64,7 @@ int init(const std::vector<std::string>& args) {
     LatticeSpec spec;
     std::unique_ptr<System> system;
     try {
+        if (vm["seed"].as<long long>() < 0) throw InputError("--seed: must be non-negative");
         if (vm.count("dsmc")) {
             if (vm.count("species") || !vm["cells"].defaulted())
                 throw InputError("--dsmc: single species, no lattice (use --samples, --mass, --diameter)");
@@ -73,7 +74,7 @@ int init(const std::vector<std::string>& args) {
             dsmc.alpha = spec.alpha = vm["alpha"].as<double>();
             dsmc.temperature = vm["temperature"].as<double>();
             dsmc.shearRate = vm["shear-rate"].as<double>();
-            dsmc.seed = vm["seed"].as<std::uint64_t>();
+            dsmc.seed = std::uint64_t(vm["seed"].as<long long>());
             dsmc.species = Species{"A", vm["mass"].as<double>(), vm["diameter"].as<double>()};
             system = makeDsmcState(dsmc);
         } else if (!vm["samples"].defaulted()) {
@@ -84,7 +85,7 @@ int init(const std::vector<std::string>& args) {
             spec.alpha = vm["alpha"].as<double>();
             spec.temperature = vm["temperature"].as<double>();
             spec.shearRate = vm["shear-rate"].as<double>();
-            spec.seed = vm["seed"].as<std::uint64_t>();
+            spec.seed = std::uint64_t(vm["seed"].as<long long>());
             if (vm.count("species")) spec.species = parseSpecies(vm["species"].as<std::string>());
             else spec.species = {{Species{"A", vm["mass"].as<double>(), vm["diameter"].as<double>()}, 1.0}};
             system = makeLatticeState(spec);

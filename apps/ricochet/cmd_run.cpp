@@ -108,15 +108,15 @@ int run(const std::vector<std::string>& args) {
     options.add_options()
         ("help,h", "show this help")
         ("input", po::value<std::string>()->required(), "state file to continue (positional)")
-        ("collisions,n", po::value<std::uint64_t>(), "stop after this many collisions")
+        ("collisions,n", po::value<long long>(), "stop after this many collisions")
         ("time,t", po::value<double>(), "stop at this simulated time (absolute)")
         ("output,o", po::value<std::string>(), "write the final state here")
         ("results,r", po::value<std::string>(), "results file (XML); default: <output or input>.results.xml")
         ("summary,s", po::value<std::string>(), "also write the results as flat JSON")
-        ("seed", po::value<std::uint64_t>(), "reseed the random generator stored in the state")
+        ("seed", po::value<long long>(), "reseed the random generator stored in the state")
         ("add-output", po::value<std::vector<std::string>>()->composing(),
          "add an output plugin TYPE[:name=value,...] (repeatable; saved with the state)")
-        ("snapshot-every-collisions", po::value<std::uint64_t>(), "write a numbered state and partial results every N collisions")
+        ("snapshot-every-collisions", po::value<long long>(), "write a numbered state and partial results every N collisions")
         ("snapshot-every-time", po::value<double>(), "... and/or every T of simulated time")
         ("keep", po::value<int>(), "keep only the last K snapshots")
         ("quiet,q", "no progress line");
@@ -130,12 +130,18 @@ int run(const std::vector<std::string>& args) {
     }
     const std::string input = vm["input"].as<std::string>();
     std::unique_ptr<System> system = loadState(input);
-    if (vm.count("seed")) system->reseed(vm["seed"].as<std::uint64_t>());
+    for (const char* name : {"collisions", "seed", "snapshot-every-collisions"})
+        if (vm.count(name) && vm[name].as<long long>() < (std::string(name) == "seed" ? 0 : 1)) {
+            std::fprintf(stderr, "ricochet run: --%s %lld: must be %s\n", name, vm[name].as<long long>(),
+                         std::string(name) == "seed" ? "non-negative" : "positive");
+            return kUsage;
+        }
+    if (vm.count("seed")) system->reseed(std::uint64_t(vm["seed"].as<long long>()));
     if (vm.count("add-output"))
         for (const auto& spec : vm["add-output"].as<std::vector<std::string>>()) addPluginSpec(*system, "Output", spec);
 
     StopCondition stop;
-    if (vm.count("collisions")) stop.collisions = vm["collisions"].as<std::uint64_t>();
+    if (vm.count("collisions")) stop.collisions = std::uint64_t(vm["collisions"].as<long long>());
     if (vm.count("time")) {
         stop.time = vm["time"].as<double>();
         if (!(stop.time > system->simTime())) {
@@ -159,7 +165,7 @@ int run(const std::vector<std::string>& args) {
     // Snapshots: the run proceeds in chunks that end at each snapshot; stopping and going on inside one
     // scheduler changes nothing, so every snapshot is exactly the state an uninterrupted run passes through.
     Snapshots snapshots(stem(output.empty() ? input : output), vm.count("keep") ? vm["keep"].as<int>() : 0);
-    const std::uint64_t everyCollisions = vm.count("snapshot-every-collisions") ? vm["snapshot-every-collisions"].as<std::uint64_t>() : 0;
+    const std::uint64_t everyCollisions = vm.count("snapshot-every-collisions") ? std::uint64_t(vm["snapshot-every-collisions"].as<long long>()) : 0;
     const double everyTime = vm.count("snapshot-every-time") ? vm["snapshot-every-time"].as<double>() : 0;
     if (vm.count("snapshot-every-time") && !(everyTime > 0)) {
         std::fprintf(stderr, "ricochet run: --snapshot-every-time must be positive\n");
