@@ -1,7 +1,7 @@
 #pragma once
 // Closed-form free-flight maths of simple shear without forces (SLLOD): the peculiar velocity drifts as
-// V_x(t) = V_x(0) - g V_y t, the other components are constant. Shared by the dynamics that need it; the
-// formulas are those of dynamics/sllod.cpp (README section 4 of the physics reference).
+// V_x(t) = V_x(0) - g V_y t, the other components are constant. Shared by SLLOD (MD) and ShearedSamples
+// (DSMC); see section 4 of the physics reference.
 #include "ricochet/particle.hpp"
 
 #include <cmath>
