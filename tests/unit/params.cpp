@@ -8,6 +8,7 @@
 #include "test_support.hpp"
 
 #include <boost/test/unit_test.hpp>
+#include "expect_error.hpp"
 
 #include <functional>
 #include <map>
@@ -17,18 +18,9 @@ using namespace ricochet;
 
 namespace {
 
-template <class F>
-std::string inputErrorOf(F&& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    BOOST_FAIL("expected an InputError");
-    return {};
-}
+using test::inputErrorOf;
 
-bool contains(const std::string& haystack, const std::string& needle) { return haystack.find(needle) != std::string::npos; }
+using test::contains;
 
 ptree element(const std::string& type, const std::map<std::string, std::string>& attributes) {
     ptree e;

@@ -8,6 +8,7 @@
 #include "test_support.hpp"
 
 #include <boost/test/unit_test.hpp>
+#include "expect_error.hpp"
 
 #include <string>
 
@@ -15,16 +16,7 @@ using namespace ricochet;
 
 namespace {
 
-template <class F>
-std::string inputErrorOf(F&& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    BOOST_FAIL("expected an InputError");
-    return {};
-}
+using test::inputErrorOf;
 
 template <class Kind>
 void checkBuiltIn(const std::string& kind, const std::string& type) {

@@ -7,6 +7,7 @@
 #include "test_support.hpp"
 
 #include <boost/test/unit_test.hpp>
+#include "expect_error.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -19,18 +20,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-template <class F>
-std::string inputErrorOf(F&& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    BOOST_FAIL("expected an InputError");
-    return {};
-}
+using test::inputErrorOf;
 
-bool contains(const std::string& haystack, const std::string& needle) { return haystack.find(needle) != std::string::npos; }
+using test::contains;
 
 /// The load of `path` is refused with a message naming the file (and each of `words`).
 void expectRefused(const std::string& path, const std::vector<std::string>& words = {}) {
