@@ -68,7 +68,11 @@ void EventQueue::update(std::uint32_t id, double time) {
     std::uint32_t b = bucketOf(time);
     link(id, b);
     if (cachedTop_ == std::int32_t(id)) cachedTop_ = kNone;
-    else if (cachedTop_ != kNone && b == current_ && before(id, std::uint32_t(cachedTop_))) cachedTop_ = std::int32_t(id);
+    else if (cachedTop_ != kNone && bucket_[cachedTop_] == nBuckets_) {
+        // The cached top sits at +infinity in the overflow: any finite entry may now win, in any bucket.
+        if (b != nBuckets_) cachedTop_ = kNone;
+        else if (before(id, std::uint32_t(cachedTop_))) cachedTop_ = std::int32_t(id);
+    } else if (cachedTop_ != kNone && b == current_ && before(id, std::uint32_t(cachedTop_))) cachedTop_ = std::int32_t(id);
 }
 
 void EventQueue::erase(std::uint32_t id) {
@@ -104,11 +108,12 @@ std::uint32_t EventQueue::top() {
         }
         advanceWindow();
         if (head_[0] == kNone) {
-            // Only entries at +infinity remain (e.g. a lone particle with nothing to hit): not cached, because a
-            // finite entry inserted later into any bucket must win.
+            // Only entries at +infinity remain (e.g. velocity-only scenes): cached like any top; update()
+            // drops the cache as soon as a finite entry arrives.
             std::int32_t best = head_[nBuckets_];
             for (std::int32_t k = next_[best]; k != kNone; k = next_[k])
                 if (before(std::uint32_t(k), std::uint32_t(best))) best = k;
+            cachedTop_ = best;
             return std::uint32_t(best);
         }
     }

@@ -19,18 +19,13 @@ public:
     void build() override {}
     void gather(std::uint32_t, double, Candidates&) const override {}
     double nextEvent(std::uint32_t, double, std::uint32_t& data) const override {
-        // "Never", but finite: the event queue caches its top only among finite times, and with every entry
-        // at +inf each pop would scan all N of them (O(N) per system event). At 1e300 the queue finds its top
-        // once and keeps it; the time is never reached (and would be a no-op: execute() changes nothing).
         data = 0;
-        return kNever;
+        return INFINITY;  // never (the queue caches an all-infinite top, so this costs nothing per event)
     }
     bool execute(std::uint32_t, std::uint32_t, double) override { return false; }
     void saveParticleState(ptree&) const override {}
     void loadParticleState(const ptree&, const std::string&) override {}
     void forgetParticleState() override {}
-
-    static constexpr double kNever = 1e300;
 };
 
 RICOCHET_REGISTER_PLUGIN(Neighbourhood, NoNeighbourhood)
