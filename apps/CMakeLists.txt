@@ -7,8 +7,29 @@ add_executable(ricochet
   ricochet/cmd_edit.cpp
   ricochet/cmd_check.cpp
   ricochet/cmd_plot.cpp
+  ricochet/cmd_sweep.cpp
+  ricochet/sweep/sweep_spec.cpp
+  ricochet/sweep/flat_json.cpp
+  ricochet/sweep/process.cpp
+  ricochet/sweep/task_runner.cpp
+  ricochet/sweep/report.cpp
+  ricochet/sweep/coordinator.cpp
+  ricochet/sweep/mpi_workers.cpp
   ricochet/generate.cpp
   ricochet/generate_dsmc.cpp)
-target_link_libraries(ricochet PRIVATE ricochet_plugins ricochet_core Boost::program_options)
+find_package(Threads REQUIRED)
+target_link_libraries(ricochet PRIVATE ricochet_plugins ricochet_core Boost::program_options Threads::Threads)
 target_include_directories(ricochet PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ricochet)
 target_compile_definitions(ricochet PRIVATE RICOCHET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# `ricochet sweep` on MPI ranks (mpirun, srun): on by default when an MPI is found; without it the sweep
+# runs local worker processes only.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API is all we use; the old C++ bindings only add warnings
+find_package(MPI QUIET COMPONENTS CXX)
+option(RICOCHET_MPI "Build 'ricochet sweep' with MPI" ${MPI_CXX_FOUND})
+if(RICOCHET_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(ricochet PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(ricochet PRIVATE RICOCHET_HAVE_MPI)
+endif()
+message(STATUS "ricochet sweep with MPI: ${RICOCHET_MPI}")

@@ -14,5 +14,6 @@ int plugins(const std::vector<std::string>& args);
 int plot(const std::vector<std::string>& args);
 int edit(const std::vector<std::string>& args);
 int check(const std::vector<std::string>& args);
+int sweep(const std::vector<std::string>& args);
 
 }  // namespace ricochet::cli

@@ -20,7 +20,8 @@ const char* kUsageText =
     "  edit      change a saved state (parameters, plugins, temperature, density) and write a new one\n"
     "  check     validate state files: structure, then physics (overlaps, particles outside the box)\n"
     "  plugins   list the plugins of every kind with their parameters\n"
-    "  plot      PNG figures of the distributions in a results file\n"
+    "  plot      PNG figures of the distributions in a results file, or of a sweep table\n"
+    "  sweep     a grid of state points x independent runs, on local workers or MPI ranks; status; table\n"
     "\n"
     "'ricochet <command> --help' describes each command.\n"
     "exit status: 0 success, 1 run failed, 2 bad command line, 3 bad input file, 130/143 interrupted by SIGINT/SIGTERM\n";
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
         if (command == "plot") return plot(args);
         if (command == "edit") return edit(args);
         if (command == "check") return check(args);
+        if (command == "sweep") return sweep(args);
     } catch (const ricochet::InputError& e) {
         std::fprintf(stderr, "ricochet %s: error: %s\n", command.c_str(), e.what());
         return kBadInput;

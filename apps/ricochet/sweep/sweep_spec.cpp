@@ -1,0 +1,175 @@
+// Sweep file parsing. Every mistake is reported with the file, the element and the value at fault, before
+// any task starts: a typo found after an hour of runs would waste the hour.
+#include "sweep_spec.hpp"
+
+#include "ricochet/errors.hpp"
+#include "ricochet/state_file.hpp"
+#include "ricochet/text_util.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+namespace ricochet::sweep {
+
+namespace {
+
+/// Whitespace-separated words of an attribute.
+std::vector<std::string> words(const std::string& text) {
+    std::istringstream in(text);
+    std::vector<std::string> out;
+    for (std::string w; in >> w;) out.push_back(w);
+    return out;
+}
+
+class Element {
+public:
+    Element(const ptree& tree, std::string where) : tree_(tree), where_(std::move(where)) {}
+
+    bool has(const std::string& name) const { return tree_.get_child_optional("<xmlattr>." + name).has_value(); }
+    std::string text(const std::string& name) const {
+        auto value = tree_.get_optional<std::string>("<xmlattr>." + name);
+        if (!value) throw InputError(where_ + ": missing attribute '" + name + "'");
+        return *value;
+    }
+    std::vector<double> reals(const std::string& name, double low, double high) const {
+        std::vector<double> out;
+        for (const auto& w : words(text(name))) {
+            const double x = parseDouble(w, where_ + " " + name);
+            if (!(x >= low && x <= high))
+                throw InputError(where_ + ": " + name + " '" + w + "' outside [" + formatDouble(low) + ", " + formatDouble(high) + "]");
+            out.push_back(x);
+        }
+        if (out.empty()) throw InputError(where_ + ": " + name + " lists no values");
+        return out;
+    }
+    std::uint64_t count(const std::string& name, std::uint64_t fallback, long long low) const {
+        if (!has(name)) return fallback;
+        const std::string t = text(name);
+        // Run lengths are often written 1e6: accept an exact integer in floating-point notation too.
+        const double x = parseDouble(t, where_ + " " + name);
+        if (!(x >= double(low)) || x != std::floor(x) || x > 9e18)
+            throw InputError(where_ + ": " + name + " '" + t + "' must be an integer >= " + std::to_string(low));
+        return std::uint64_t(x);
+    }
+    const ptree& tree() const { return tree_; }
+    const std::string& where() const { return where_; }
+
+private:
+    const ptree& tree_;
+    std::string where_;
+};
+
+std::array<int, 3> parseCells(const std::string& text, const std::string& where) {
+    auto parts = split(text, ',');
+    if (parts.size() != 3) throw InputError(where + ": cells '" + text + "': expected NX,NY,NZ");
+    std::array<int, 3> cells{};
+    for (int a = 0; a < 3; ++a) {
+        const long long n = parseInteger(parts[a], where + " cells");
+        if (n < 1 || n > 100000) throw InputError(where + ": cells '" + text + "': each count must be in [1, 100000]");
+        cells[a] = int(n);
+    }
+    return cells;
+}
+
+Element child(const ptree& sweep, const std::string& name, const std::string& path) {
+    auto c = sweep.get_child_optional(name);
+    if (!c) throw InputError(path + ": <Sweep> needs a <" + name + "> element");
+    return Element(*c, path + ": <" + name + ">");
+}
+
+void readGrid(const Element& grid, SweepSpec& spec) {
+    spec.densities = grid.reals("density", 1e-12, 10);
+    spec.alphas = grid.reals("alpha", 0, 1);
+    spec.shearRates = grid.has("shear_rate") ? grid.reals("shear_rate", 0, 1e12) : std::vector<double>{0};
+    for (const auto& w : words(grid.text("cells"))) spec.cells.push_back(parseCells(w, grid.where()));
+    if (spec.cells.empty()) throw InputError(grid.where() + ": cells lists no values");
+}
+
+void readTable(const ptree& sweep, const std::string& path, bool withReference, SweepSpec& spec) {
+    auto table = sweep.get_child_optional("Table");
+    if (!table) return;
+    const Element t(*table, path + ": <Table>");
+    if (withReference && t.has("reference")) {
+        namespace fs = std::filesystem;
+        fs::path ref = t.text("reference");
+        if (ref.is_relative()) ref = fs::path(path).parent_path() / ref;  // relative to the sweep file
+        if (!fs::exists(ref)) throw InputError(t.where() + ": reference file '" + ref.string() + "' does not exist");
+        spec.referencePath = ref.string();
+    }
+    std::set<std::string> seen;
+    for (const auto& [tag, element] : *table) {
+        if (tag == "<xmlattr>" || tag == "<xmlcomment>") continue;
+        if (tag != "Key") throw InputError(t.where() + ": unexpected element <" + tag + "> (only <Key name=...>)");
+        const Element key(element, t.where() + " <Key>");
+        TableKey k{key.text("name"), key.has("reference") ? key.text("reference") : ""};
+        if (k.name.empty() || !seen.insert(k.name).second)
+            throw InputError(key.where() + ": key name '" + k.name + "' is empty or repeated");
+        spec.keys.push_back(k);
+    }
+}
+
+}  // namespace
+
+std::string StatePoint::cellsText(char sep) const {
+    return std::to_string(cells[0]) + sep + std::to_string(cells[1]) + sep + std::to_string(cells[2]);
+}
+
+std::vector<StatePoint> SweepSpec::points() const {
+    std::vector<StatePoint> out;
+    for (const auto& c : cells)
+        for (double g : shearRates)
+            for (double rho : densities)
+                for (double a : alphas) out.push_back({rho, a, g, c});
+    return out;
+}
+
+std::vector<Task> SweepSpec::tasks() const {
+    std::vector<Task> out;
+    const auto all = points();
+    for (std::size_t p = 0; p < all.size(); ++p)
+        for (int r = 0; r < runs; ++r) {
+            Task t{all[p], firstSeed + std::uint64_t(r), r, p, ""};
+            t.id = "rho" + formatDouble(t.point.density) + "_alpha" + formatDouble(t.point.alpha) + "_shear" +
+                   formatDouble(t.point.shearRate) + "_cells" + t.point.cellsText('x') + "_seed" + std::to_string(t.seed);
+            out.push_back(t);
+        }
+    return out;
+}
+
+std::vector<Segment> SweepSpec::segments() const {
+    std::vector<Segment> out;
+    auto cut = [&](std::uint64_t total, bool production) {
+        const std::uint64_t piece = snapshotEvery > 0 ? snapshotEvery : total;
+        for (std::uint64_t done = 0; done < total; done += piece) out.push_back({std::min(piece, total - done), production});
+    };
+    cut(equilibrate, false);
+    cut(production, true);
+    return out;
+}
+
+SweepSpec loadSweep(const std::string& path, bool withReference) {
+    const ptree tree = parseXml(readMaybeCompressed(path), path);
+    auto root = tree.get_child_optional("Sweep");
+    if (!root) throw InputError(path + ": the root element must be <Sweep>");
+    SweepSpec spec;
+    readGrid(child(*root, "Grid", path), spec);
+    const Element runs = child(*root, "Runs", path);
+    spec.runs = int(runs.count("count", 1, 1));
+    spec.firstSeed = runs.count("first_seed", 1, 0);
+    const Element length = child(*root, "Length", path);
+    spec.equilibrate = length.count("equilibrate", 0, 0);
+    spec.production = length.count("production", 0, 1);
+    if (!length.has("production")) throw InputError(length.where() + ": missing attribute 'production'");
+    spec.snapshotEvery = length.count("snapshot_every", 0, 1);
+    readTable(*root, path, withReference, spec);
+    for (const auto& [tag, element] : *root) {
+        (void)element;
+        static const std::set<std::string> known{"<xmlattr>", "<xmlcomment>", "Grid", "Runs", "Length", "Table"};
+        if (!known.count(tag)) throw InputError(path + ": unexpected element <" + tag + "> in <Sweep>");
+    }
+    return spec;
+}
+
+}  // namespace ricochet::sweep
