@@ -128,8 +128,10 @@ std::vector<StatePoint> SweepSpec::points() const {
 std::vector<Task> SweepSpec::tasks() const {
     std::vector<Task> out;
     const auto all = points();
-    for (std::size_t p = 0; p < all.size(); ++p)
-        for (int r = 0; r < runs; ++r) {
+    // Run-major order: every state point gets its first run before any gets a second, so a sweep cut short
+    // still covers the whole grid.
+    for (int r = 0; r < runs; ++r)
+        for (std::size_t p = 0; p < all.size(); ++p) {
             Task t{all[p], firstSeed + std::uint64_t(r), r, p, ""};
             t.id = "rho" + formatDouble(t.point.density) + "_alpha" + formatDouble(t.point.alpha) + "_shear" +
                    formatDouble(t.point.shearRate) + "_cells" + t.point.cellsText('x') + "_seed" + std::to_string(t.seed);
