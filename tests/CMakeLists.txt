@@ -30,3 +30,16 @@ foreach(script ${CLI_SCRIPTS})
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:ricochet> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${name} PROPERTIES LABELS "cli")
 endforeach()
+
+# Extremes stress suite (label `extremes`, tests/extremes/): parameters at the edge. One executable, one ctest
+# per suite, each with a timeout so that a hang fails instead of blocking CI; plus the command-line collapse path.
+file(GLOB EXTREMES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/extremes/*.cpp)
+add_executable(extremes_tests ${EXTREMES_SOURCES} support/test_support.cpp ${PROJECT_SOURCE_DIR}/apps/ricochet/generate.cpp)
+target_link_libraries(extremes_tests PRIVATE ricochet_plugins ricochet_core Boost::unit_test_framework)
+target_include_directories(extremes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${PROJECT_SOURCE_DIR}/apps/ricochet)
+foreach(suite restitution density tiny long_runs collapse_and_tc)
+  add_test(NAME extremes.${suite} COMMAND extremes_tests --run_test=${suite} --log_level=test_suite)
+  set_tests_properties(extremes.${suite} PROPERTIES LABELS "extremes" TIMEOUT 300)
+endforeach()
+add_test(NAME extremes.collapse_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/extremes/collapse_cli.sh $<TARGET_FILE:ricochet>)
+set_tests_properties(extremes.collapse_cli PROPERTIES LABELS "extremes" TIMEOUT 120)

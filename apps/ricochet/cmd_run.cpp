@@ -64,7 +64,7 @@ void printResults(const Results& results, const std::string& input, const Schedu
         if (const auto* e = results.find(key))
             std::printf("  %-28s %.6g%s\n", key, e->values[0],
                         e->errors.empty() || std::isnan(e->errors[0]) ? "" : (" +- " + formatDouble(e->errors[0])).c_str());
-    for (const char* key : {"warning", "failure", "interrupted"})
+    for (const char* key : {"warning", "failure", "stopped", "interrupted"})
         if (const auto* t = results.findText(key)) std::printf("  %s: %s\n", key, t->c_str());
 }
 
@@ -196,13 +196,18 @@ int run(const std::vector<std::string>& args) {
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
 
+    // A plugin that found the run cannot meaningfully go on (inelastic collapse) stopped it after a complete
+    // event: the state is consistent and is saved for inspection like an interrupted one.
+    const std::string diagnosis = Scheduler::stopReason();
     std::string statePath = output;
-    if (statePath.empty() && (gSignals || !failure.empty())) statePath = stem(input) + ".interrupted.xml.gz";
+    if (statePath.empty() && (gSignals || !failure.empty() || !diagnosis.empty()))
+        statePath = stem(input) + ".interrupted.xml.gz";
     scheduler.exportEvents();
     if (!statePath.empty()) saveState(*system, statePath);
     Results results;
     scheduler.report(results);
     if (!failure.empty()) results.text("run", "failure", failure);
+    if (!diagnosis.empty()) results.text("run", "stopped", diagnosis);
     if (gSignals) results.text("run", "interrupted", "stopped by signal after " + std::to_string(scheduler.runCollisions()) + " collisions");
     writeAtomically(resultsPath, results.toXml());
     if (vm.count("summary")) writeAtomically(vm["summary"].as<std::string>(), results.toJson());
@@ -211,6 +216,11 @@ int run(const std::vector<std::string>& args) {
         std::fprintf(stderr, "ricochet run: run failed: %s%s\n", failure.c_str(),
                      statePath.empty() ? "" : ("; the state at failure is in " + statePath).c_str());
         return kRunFailed;
+    }
+    if (!diagnosis.empty() && !gSignals) {
+        std::fprintf(stderr, "ricochet run: stopped after %llu collisions: %s; state in %s, results in %s\n",
+                     (unsigned long long)scheduler.runCollisions(), diagnosis.c_str(), statePath.c_str(), resultsPath.c_str());
+        return kStoppedByPlugin;
     }
     if (gSignals) {
         std::fprintf(stderr, "ricochet run: interrupted; state in %s, results in %s\n", statePath.c_str(), resultsPath.c_str());

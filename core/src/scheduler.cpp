@@ -12,14 +12,21 @@ namespace ricochet {
 
 namespace {
 volatile std::sig_atomic_t gStopRequested = 0;
+std::string gStopReason;
 using Clock = std::chrono::steady_clock;
 }  // namespace
 
 void Scheduler::requestStop() { gStopRequested = 1; }
 bool Scheduler::stopRequested() { return gStopRequested != 0; }
+void Scheduler::requestStop(const std::string& reason) {
+    if (gStopReason.empty()) gStopReason = reason;  // the first diagnosis is the one that counts
+    gStopRequested = 1;
+}
+const std::string& Scheduler::stopReason() { return gStopReason; }
 
 Scheduler::Scheduler(System& system) : sys_(system) {
     gStopRequested = 0;
+    gStopReason.clear();
     if (!sys_.dynamics || !sys_.boundary || !sys_.interaction || !sys_.neighbourhood)
         throw InputError("a state needs a Dynamics, a Boundary, an Interaction and a Neighbourhood");
     for (auto& o : sys_.outputs) {

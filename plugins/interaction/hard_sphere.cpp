@@ -5,10 +5,28 @@
 // an overlapping, approaching pair collides now; an overlapping, receding pair has no event; otherwise the
 // cancellation-free root. Prediction and execution apply images through Boundary::applyImage, so both see
 // the same rounding and cannot disagree about whether a pair approaches.
+//
+// Inelastic runs (alpha < 1) only, two extras (an elastic run takes neither code path: collide() is
+// instantiated twice and alpha == 1 picks the elastic instance, which keeps no per-particle state):
+//  - TC model (Luding & McNamara, Granular Matter 1, 113 (1998)): a collision within tc of either partner's
+//    previous collision is elastic. tc = 0 (default) is off.
+//  - Inelastic-collapse detection: a particle with more than collapse_collisions consecutive collisions, each
+//    within collapse_window mean free times of its previous one, is reported (id, partner, position, time)
+//    and the run is stopped cleanly after that collision (Scheduler::requestStop(reason)); `ricochet run`
+//    saves the state and exits with status 4. Collisions the TC model makes elastic do not count. The mean
+//    free time is estimated from the state's own clock and collision count, N t / (2 C), or from the Enskog
+//    rate at the temperature of the start while C < N.
+// Both need each particle's last collision time (local, shifted on rebasing) and its current run of close
+// collisions; they are saved as <LastCollisions> rows, so a continued run is exact.
+#include "ricochet/errors.hpp"
 #include "ricochet/registry.hpp"
+#include "ricochet/scheduler.hpp"
 #include "ricochet/system.hpp"
+#include "ricochet/text_util.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <sstream>
 
 namespace ricochet {
 
@@ -17,11 +35,23 @@ public:
     static const PluginSchema& describe() {
         static const PluginSchema schema =
             PluginSchema("Interaction", "HardSphere", "Hard spheres with constant coefficient of restitution.")
-                .real("alpha", "1", "", "normal coefficient of restitution (1 = elastic)", 0, 1);
+                .real("alpha", "1", "", "normal coefficient of restitution (1 = elastic)", 0, 1)
+                .real("tc", "0", "time",
+                      "TC model (Luding & McNamara 1998): a collision within tc of either partner's previous "
+                      "collision is elastic; 0 = off. Inelastic runs only", 0)
+                .integer("collapse_collisions", "1000",
+                         "inelastic collapse is reported and the run stopped when a particle has more than this "
+                         "many consecutive collisions each within collapse_window mean free times of the previous; "
+                         "0 = no detection. Inelastic runs only", 0, 1e9)
+                .real("collapse_window", "1e-7", "",
+                      "time window of collapse detection, as a fraction of the mean free time", 0, 1);
         return schema;
     }
 
-    HardSphere(const Config& config, System& system) : sys_(system), alpha_(config.real("alpha")) {
+    HardSphere(const Config& config, System& system)
+        : sys_(system), alpha_(config.real("alpha")), tc_(config.real("tc")),
+          collapseCollisions_(std::uint64_t(config.integer("collapse_collisions"))),
+          collapseWindow_(config.real("collapse_window")) {
         const std::size_t n = sys_.species.size();
         sigma2_.resize(n * n);
         for (std::size_t a = 0; a < n; ++a)
@@ -30,17 +60,46 @@ public:
                 sigma2_[a * n + b] = s * s;
             }
         monodisperse_ = n == 1;
+        elastic_ = alpha_ == 1;
+        tracking_ = !elastic_ && (tc_ > 0 || collapseCollisions_ > 0);
+        if (tracking_) {
+            history_.assign(sys_.size(), History{});
+            if (auto rows = config.element().get_child_optional("LastCollisions")) loadHistory(rows->data(), config.where());
+            initialFreeTime_ = enskogFreeTime();
+        }
     }
 
     const PluginSchema& schema() const override { return describe(); }
-    void save(ConfigWriter& out) const override { out.set("alpha", alpha_); }
+    void save(ConfigWriter& out) const override {
+        out.set("alpha", alpha_);
+        out.set("tc", tc_);
+        out.set("collapse_collisions", (long long)collapseCollisions_);
+        out.set("collapse_window", collapseWindow_);
+        if (tracking_ && history_.size() == sys_.size()) out.element().add("LastCollisions", historyRows());
+    }
     double range() const override { return sys_.maxDiameter(); }
+    void onRebase(double shift) override {
+        for (History& h : history_) h.last -= shift;  // -inf (never collided) stays -inf
+    }
 
     PairEvent predict(std::uint32_t i, const Candidates& c, double now) const override {
         return monodisperse_ ? predictImpl<true>(i, c, now) : predictImpl<false>(i, c, now);
     }
 
     bool collide(std::uint32_t i, std::uint32_t j, double now, CollisionRecord& rec) override {
+        return elastic_ ? collideImpl<true>(i, j, now, rec) : collideImpl<false>(i, j, now, rec);
+    }
+
+private:
+    /// Per particle, inelastic runs only: local time of its last collision, and how many consecutive
+    /// collisions (ending with that one) came each within the collapse window of the previous.
+    struct History {
+        double last = -INFINITY;
+        std::uint64_t burst = 0;
+    };
+
+    template <bool Elastic>
+    bool collideImpl(std::uint32_t i, std::uint32_t j, double now, CollisionRecord& rec) {
         Particle& a = sys_.particles[i];
         Particle& b = sys_.particles[j];
         a.streamTo(now);
@@ -61,17 +120,113 @@ public:
         rec.rij = dr;
         rec.viBefore = a.v;
         rec.vjBefore = b.v;
-        rec.impulse = (-mu * (1 + alpha_) * rv / r2) * dr;
+        double alpha = 1;
+        if constexpr (!Elastic) {
+            alpha = alpha_;
+            if (tracking_) alpha = inelasticBookkeeping(i, j, now);
+        }
+        rec.impulse = (-mu * (1 + alpha) * rv / r2) * dr;
         a.v += rec.impulse / mi;
         b.v -= rec.impulse / mj;
         rec.viAfter = a.v;
         rec.vjAfter = b.v;
         rec.normalSpeed2 = rv * rv / r2;
-        rec.energyLoss = 0.5 * mu * (1 - alpha_ * alpha_) * rec.normalSpeed2;
+        if constexpr (Elastic) rec.energyLoss = 0;
+        else rec.energyLoss = 0.5 * mu * (1 - alpha * alpha) * rec.normalSpeed2;
         return true;
     }
 
-private:
+    /// TC model and collapse detection for the collision of i and j at `now`; returns the restitution
+    /// coefficient to apply.
+    double inelasticBookkeeping(std::uint32_t i, std::uint32_t j, double now) {
+        if (history_.size() != sys_.size()) history_.resize(sys_.size());  // particles added since construction
+        History& hi = history_[i];
+        History& hj = history_[j];
+        const double gi = now - hi.last, gj = now - hj.last;  // +inf for a first collision
+        // 0 <= gap: a state whose clock was reset by an edit may hold "future" times; they do not count.
+        const bool soft = tc_ > 0 && ((gi >= 0 && gi < tc_) || (gj >= 0 && gj < tc_));
+        // A collision the TC model makes elastic is no evidence of collapse (elastic collisions cannot
+        // collapse): it neither extends a run of close collisions nor triggers the report.
+        if (collapseCollisions_ > 0 && !soft) {
+            const double window = collapseWindow_ * meanFreeTime();
+            hi.burst = gi >= 0 && gi < window ? hi.burst + 1 : 0;
+            hj.burst = gj >= 0 && gj < window ? hj.burst + 1 : 0;
+            if (hi.burst >= collapseCollisions_ || hj.burst >= collapseCollisions_) reportCollapse(hi.burst >= hj.burst ? i : j, hi.burst >= hj.burst ? j : i, now, window);
+        }
+        hi.last = hj.last = now;
+        return soft ? 1.0 : alpha_;
+    }
+
+    /// Mean free time (per particle): N t / (2 C) from the state's clock and collision count once every
+    /// particle has collided about twice, else the Enskog estimate at the start.
+    double meanFreeTime() const {
+        const double n = double(sys_.size());
+        const double c = double(sys_.collisions);
+        const double t = sys_.simTime();
+        if (c >= n && t > 0) return n * t / (2 * c);
+        return initialFreeTime_;
+    }
+
+    /// Enskog mean free time 1 / (4 sqrt(pi) n sigma^2 chi sqrt(T/m)) at the current temperature, with
+    /// the Carnahan-Starling chi (capped where the fluid branch ends); +inf for particles at rest.
+    double enskogFreeTime() const {
+        const double n = double(sys_.size());
+        if (n < 1 || !sys_.boundary) return INFINITY;
+        double sigma = 0, mass = 0;
+        for (const auto& p : sys_.particles) sigma += sys_.species[p.species].diameter, mass += sys_.species[p.species].mass;
+        sigma /= n, mass /= n;
+        const double density = n / sys_.boundary->volume();
+        const double phi = std::min(M_PI * density * sigma * sigma * sigma / 6, 0.55);
+        const double chi = (1 - phi / 2) / std::pow(1 - phi, 3);
+        const double T = sys_.dynamics ? sys_.kineticTensor(sys_.now).trace() / (3 * n) * 1.0 : 0.0;
+        if (!(T > 0)) return INFINITY;
+        return 1 / (4 * std::sqrt(M_PI) * density * sigma * sigma * chi * std::sqrt(T / mass));
+    }
+
+    void reportCollapse(std::uint32_t i, std::uint32_t j, double now, double window) {
+        const Particle& p = sys_.particles[i];
+        const Vec3 r = p.positionAt(now);
+        const std::uint64_t burst = history_[i].burst;
+        std::ostringstream out;
+        out.precision(9);
+        out << "inelastic collapse: particle " << i << " (last partner " << j << ") at (" << r.x() << ", " << r.y()
+            << ", " << r.z() << "), t = " << sys_.simTime() << ", collision " << sys_.collisions + 1 << ": "
+            << burst + 1 << " consecutive collisions each within " << window << " (" << collapseWindow_
+            << " mean free times) of the previous one. Remedies: the TC model (Interaction.tc > 0, e.g. 1e-4 of"
+            << " the mean free time), a larger alpha; collapse_collisions = 0 turns detection off";
+        Scheduler::requestStop(out.str());
+    }
+
+    std::string historyRows() const {
+        // One row per particle: id, local time of its last collision ("never"), current run of close collisions.
+        std::string text = "\n";
+        for (std::size_t i = 0; i < history_.size(); ++i) {
+            const History& h = history_[i];
+            text += std::to_string(i) + ' ' + (std::isfinite(h.last) ? formatDouble(h.last) : std::string("never")) + ' ' +
+                    std::to_string(h.burst) + '\n';
+        }
+        return text;
+    }
+
+    void loadHistory(const std::string& text, const std::string& where) {
+        std::istringstream in(text);
+        std::string id, last, burst;
+        std::size_t k = 0;
+        while (in >> id >> last >> burst) {
+            const std::string at = where + "<LastCollisions> row " + std::to_string(k);
+            if (k >= history_.size())
+                throw InputError(where + "<LastCollisions>: more rows than the " + std::to_string(history_.size()) + " particles");
+            if (parseInteger(id, at + ": id") != (long long)k) throw InputError(at + ": id " + id + " out of order");
+            history_[k].last = last == "never" ? -INFINITY : parseDouble(last, at + ": time");
+            const long long b = parseInteger(burst, at + ": burst");
+            if (b < 0) throw InputError(at + ": negative burst count");
+            history_[k].burst = std::uint64_t(b);
+            ++k;
+        }
+        if (k != history_.size() || !(in.eof()))
+            throw InputError(where + "<LastCollisions>: expected " + std::to_string(history_.size()) + " rows (id time burst), read " + std::to_string(k));
+    }
+
     /// At contact, an approach slower than this fraction of the particles' speeds cannot be resolved: the
     /// impulse would be lost to rounding of the velocities, and the pair would "collide" again at once,
     /// for ever (a run whose clock stops while collisions go on). Such a pair is treated as not approaching;
@@ -143,8 +298,15 @@ private:
 
     System& sys_;
     double alpha_;
+    double tc_;
+    std::uint64_t collapseCollisions_;
+    double collapseWindow_;
     std::vector<double> sigma2_;
     bool monodisperse_ = true;
+    bool elastic_ = true;
+    bool tracking_ = false;  ///< inelastic, with TC or collapse detection: history_ is kept
+    std::vector<History> history_;
+    double initialFreeTime_ = INFINITY;
 };
 
 RICOCHET_REGISTER_PLUGIN(Interaction, HardSphere)

@@ -41,7 +41,13 @@ public:
             if (n_[a] < 3)
                 throw InputError("CellList: the box is too small: L_" + std::string(1, "xyz"[a]) + " = " +
                                  formatDouble(L[a]) + " holds " + std::to_string(n_[a]) + " cells of width " +
-                                 formatDouble(width) + " (at least 3 are needed, i.e. L >= 3 sigma_max); use more particles");
+                                 formatDouble(width) + " (at least 3 are needed" +
+                                 (sparse > std::max(sys_.interaction->range(), minWidth_)
+                                      ? std::string("; cells are at least (V / 2N)^(1/3) wide, at most 2 per particle, so a "
+                                                    "box of 3x3x3 cells needs N >= 14 particles, this state has ") +
+                                            std::to_string(sys_.size())
+                                      : std::string(", i.e. L >= 3 sigma_max")) +
+                                 "); use more particles");
             width_[a] = L[a] / n_[a];
         }
         if (sliding_ && n_[0] < 3 + kStripSlack)

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace ricochet {
@@ -38,6 +39,12 @@ public:
     /// Requests a graceful stop after the current event (safe to call from a signal handler).
     static void requestStop();
     static bool stopRequested();
+    /// Requests a stop from inside a run because it cannot meaningfully go on (e.g. a plugin detected
+    /// inelastic collapse): the current event completes, the run returns, the reason is kept for the caller.
+    /// Not for signal handlers (it copies a string).
+    static void requestStop(const std::string& reason);
+    /// Why the run was stopped by requestStop(reason); empty after a plain requestStop() or none.
+    static const std::string& stopReason();
 
     double wallSeconds() const { return wallSeconds_; }
     std::uint64_t runCollisions() const { return runCollisions_; }
