@@ -1,7 +1,8 @@
 #!/usr/bin/python3
-"""Plots the distributions in a Ricochet results file against their references.
+"""Plots the distributions in a Ricochet results file against their references, or a sweep table.
 
 usage: plot.py RESULTS [-o DIR]
+       plot.py TABLE.csv [-o DIR]
 
 RESULTS is the XML file `ricochet run` writes (<stem>.results.xml, optionally gzip-compressed). For every
 distribution output in it (VelocityDistribution, CollisionAngles, EnergyLoss, CollisionTimes) one PNG is
@@ -9,9 +10,14 @@ written, <DIR>/<stem>.<Section>.png (DIR defaults to the directory of RESULTS), 
 points with error bars, its uncorrelated reference as a line, log scale where the tails matter, and the
 state point (N, density, alpha, shear rate) in the title. Prints the files it wrote.
 
+TABLE.csv is what `ricochet sweep --table` prints: one PNG per tabulated key, <DIR>/<stem>.<key>.png, the
+key against density with one line per alpha (error bars: the standard error over runs, or the runs' own
+error estimate with a single run) and the reference values as open squares where the table has them.
+
 Needs Debian's python3-numpy and python3-matplotlib (hence /usr/bin/python3).
 """
 import argparse
+import csv
 import gzip
 import math
 import os
@@ -188,15 +194,80 @@ def plot_times(data, fig):
             ax.set_visible(False)
 
 
+TABLE_FIXED = ("density", "alpha", "shear_rate", "particles", "runs", "failed")
+TABLE_SUFFIXES = ("_sem", "_err", "_reference", "_reference_sd")
+
+
+def read_table(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    number = lambda text: float(text) if text not in ("", None) else float("nan")
+    return [{k: number(v) for k, v in row.items()} for row in rows], list(rows[0].keys()) if rows else []
+
+
+def table_keys(columns):
+    return [c for c in columns if c not in TABLE_FIXED and not c.endswith(TABLE_SUFFIXES)]
+
+
+def plot_table(path, out, stem):
+    """Each key of a sweep table against density, a line per (alpha, shear rate, N)."""
+    rows, columns = read_table(path)
+    written = []
+    series = sorted({(r["alpha"], r["shear_rate"], r["particles"]) for r in rows})
+    several_rates = len({s[1] for s in series}) > 1
+    several_sizes = len({s[2] for s in series}) > 1
+    for key in table_keys(columns):
+        fig, ax = plt.subplots(figsize=(7, 5), constrained_layout=True)
+        for k, (alpha, rate, particles) in enumerate(series):
+            part = sorted((r for r in rows if (r["alpha"], r["shear_rate"], r["particles"]) == (alpha, rate, particles)),
+                          key=lambda r: r["density"])
+            x = np.array([r["density"] for r in part])
+            y = np.array([r[key] for r in part])
+            sem = np.array([r.get(key + "_sem", np.nan) for r in part])
+            err = np.where(np.isfinite(sem), sem, np.array([r.get(key + "_err", np.nan) for r in part]))
+            label = "$\\alpha$ = %g" % alpha
+            if several_rates:
+                label += ", $\\dot\\gamma$ = %g" % rate
+            if several_sizes:
+                label += ", N = %d" % particles
+            colour = "C%d" % (k % 10)
+            ax.errorbar(x, y, yerr=np.where(np.isfinite(err), err, 0), fmt="o-", ms=4, lw=1, capsize=2,
+                        color=colour, label=label)
+            if key + "_reference" in columns:
+                ref = np.array([r[key + "_reference"] for r in part])
+                sd = np.array([r.get(key + "_reference_sd", np.nan) for r in part])
+                keep = np.isfinite(ref)
+                if keep.any():
+                    ax.errorbar(x[keep], ref[keep], yerr=np.where(np.isfinite(sd[keep]), sd[keep], 0), fmt="s", ms=8,
+                                mfc="none", color=colour, label="reference" if k == 0 else None)
+        ax.set_xlabel("$n\\sigma^3$")
+        ax.set_ylabel(key.replace("_", " "))
+        if key.startswith("viscosity") or key in ("mean_free_time", "temperature"):
+            ax.set_yscale("log")
+        ax.legend(fontsize=8)
+        ax.set_title("%s (%s)" % (key.replace("_", " "), os.path.basename(path)))
+        target = os.path.join(out, "%s.%s.png" % (stem, key))
+        fig.savefig(target, dpi=110)
+        plt.close(fig)
+        written.append(target)
+        print(target)
+    if not written:
+        print("plot.py: %s has no key columns" % path, file=sys.stderr)
+        return 1
+    return 0
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("results")
     parser.add_argument("-o", "--output-dir", default=None)
     args = parser.parse_args(argv)
-    sections = read_results(args.results)
     out = args.output_dir or os.path.dirname(os.path.abspath(args.results))
     os.makedirs(out, exist_ok=True)
     stem = os.path.basename(args.results)
+    if stem.endswith(".csv"):
+        return plot_table(args.results, out, stem[:-4])
+    sections = read_results(args.results)
     for suffix in (".gz", ".xml", ".results"):
         if stem.endswith(suffix):
             stem = stem[: -len(suffix)]

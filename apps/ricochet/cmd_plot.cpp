@@ -1,4 +1,5 @@
-// ricochet plot: PNG figures of the distributions in a results file, each against its reference.
+// ricochet plot: PNG figures of the distributions in a results file, each against its reference, or of a
+// sweep table (`ricochet sweep --table`, *.csv): every key against density, a line per alpha.
 // Runs scripts/plot.py (Python 3 with numpy and matplotlib; Debian's /usr/bin/python3 when present).
 #include "commands.hpp"
 #include "options.hpp"
@@ -39,12 +40,12 @@ int plot(const std::vector<std::string>& args) {
     po::options_description options("options");
     options.add_options()
         ("help,h", "show this help")
-        ("results", po::value<std::string>()->required(), "results file written by 'ricochet run' (positional)")
+        ("results", po::value<std::string>()->required(), "results file written by 'ricochet run', or a sweep table *.csv (positional)")
         ("output-dir,o", po::value<std::string>(), "directory for the PNG files (default: next to RESULTS)");
     po::positional_options_description positional;
     positional.add("results", 1);
     po::variables_map vm;
-    if (auto status = parseOptions("plot", "RESULTS [-o DIR]", options, positional, args, vm)) return *status;
+    if (auto status = parseOptions("plot", "RESULTS|TABLE.csv [-o DIR]", options, positional, args, vm)) return *status;
     const std::string results = vm["results"].as<std::string>();
     if (!std::filesystem::exists(results)) {
         std::fprintf(stderr, "ricochet plot: %s: no such file\n", results.c_str());

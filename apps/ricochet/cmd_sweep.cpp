@@ -102,8 +102,9 @@ int sweep(const std::vector<std::string>& args) {
     po::positional_options_description positional;
     positional.add("sweep", 1);
     po::variables_map vm;
-    if (auto status = parseOptions("sweep", "FILE.xml --out DIR [--jobs N] | --status DIR | --table DIR", options,
-                                   positional, args, vm))
+    const std::string synopsis = std::string("FILE.xml --out DIR [--jobs N] | --status DIR | --table DIR\n") +
+                                 "  (this build: MPI " + (builtWithMpi() ? "on: mpirun/srun start ranks" : "off: local workers only") + ")";
+    if (auto status = parseOptions("sweep", synopsis, options, positional, args, vm))
         return *status;
     if (vm.count("status")) {
         const std::string dir = vm["status"].as<std::string>();

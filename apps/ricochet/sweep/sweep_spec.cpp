@@ -164,7 +164,7 @@ SweepSpec loadSweep(const std::string& path, bool withReference) {
     spec.equilibrate = length.count("equilibrate", 0, 0);
     spec.production = length.count("production", 0, 1);
     if (!length.has("production")) throw InputError(length.where() + ": missing attribute 'production'");
-    spec.snapshotEvery = length.count("snapshot_every", 0, 1);
+    spec.snapshotEvery = length.count("snapshot_every", 0, 0);  // 0: one piece per stage
     readTable(*root, path, withReference, spec);
     for (const auto& [tag, element] : *root) {
         (void)element;

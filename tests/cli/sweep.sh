@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# ricochet sweep: a 2 x 2 grid x 2 runs under MPI (mpirun -n 2) and with --jobs 2 gives the same table to
+# the last digit; a sweep killed midway (SIGTERM, then SIGKILL) and started again finishes with every piece
+# of every task run exactly once and the same table; a failing task is recorded and does not stop the
+# others; --status and --table; `ricochet plot` of the table.
+# Usage: sweep.sh <ricochet binary> <source dir>
+set -euo pipefail
+R=$1
+SRC=$2
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+cd "$T"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+cp "$SRC/tests/data/paper_viscosity_subset.csv" reference.csv
+sweep_file() {  # sweep_file NAME DENSITIES EQUILIBRATE PRODUCTION SNAPSHOT
+    cat >"$1" <<XML
+<Sweep>
+  <Grid density="$2" alpha="0.7 0.9" shear_rate="1" cells="12,3,3"/>
+  <Runs count="2" first_seed="5"/>
+  <Length equilibrate="$3" production="$4" snapshot_every="$5"/>
+  <Table reference="reference.csv">
+    <Key name="viscosity_stress" reference="eta_stress"/>
+    <Key name="temperature"/>
+    <Key name="compressibility_factor"/>
+  </Table>
+</Sweep>
+XML
+}
+sweep_file small.xml "0.4 0.7" 4000 8000 4000
+
+# Local workers.
+"$R" sweep small.xml --out local --jobs 2 -q || fail "sweep --jobs 2 failed"
+"$R" sweep --table local >local.csv
+[ "$(wc -l <local.csv)" -eq 5 ] || fail "table: expected a header and 4 rows: $(cat local.csv)"
+head -1 local.csv | grep -q "^density,alpha,shear_rate,particles,runs,failed,viscosity_stress,viscosity_stress_sem,viscosity_stress_err," \
+    || fail "table header: $(head -1 local.csv)"
+head -1 local.csv | grep -q ",viscosity_stress_reference,viscosity_stress_reference_sd$" || fail "no reference columns"
+grep -q "^0.7,0.7,1,432,2,0,0\.[0-9]" local.csv || fail "row 0.7,0.7 lacks 2 runs and a viscosity: $(cat local.csv)"
+grep -q "^0.7,0.7,.*,0.4801,0.0008$" local.csv || fail "row 0.7,0.7 lacks the reference value"
+"$R" sweep --status local | grep -q "^8 tasks: 8 done, 0 running, 0 failed" || fail "status: $("$R" sweep --status local)"
+# Starting a finished sweep again runs nothing.
+before=$(cat local/tasks/*/history.log | wc -l)
+"$R" sweep small.xml --out local --jobs 2 -q || fail "rerun of a finished sweep failed"
+[ "$(cat local/tasks/*/history.log | wc -l)" -eq "$before" ] || fail "a finished sweep ran tasks again"
+
+# MPI ranks: the same seeds give the same table.
+if "$R" sweep --help | grep -q "MPI on" && command -v mpirun >/dev/null; then
+    export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+    mpirun -n 2 --oversubscribe "$R" sweep small.xml --out mpi -q >mpi.out 2>&1 || fail "mpirun sweep failed: $(cat mpi.out)"
+    "$R" sweep --table mpi >mpi.csv
+    cmp local.csv mpi.csv || fail "MPI and --jobs 2 tables differ: $(diff local.csv mpi.csv)"
+    mpi_note="MPI and --jobs tables identical"
+else
+    mpi_note="MPI part skipped (ricochet built without MPI or no mpirun)"
+    echo "note: $mpi_note" >&2
+fi
+
+# Killed midway and started again: longer pieces so the kills land inside tasks.
+sweep_file long.xml "0.4 0.7" 20000 40000 10000
+wait_for_pieces() {  # wait until at least $1 pieces are finished in folder killed/
+    for _ in $(seq 600); do
+        [ "$(cat killed/tasks/*/history.log 2>/dev/null | grep -c "segment [1-9]* done" || true)" -ge "$1" ] && return
+        sleep 0.1
+    done
+    fail "the sweep did not get to $1 pieces"
+}
+"$R" sweep long.xml --out killed --jobs 2 -q 2>/dev/null & pid=$!
+wait_for_pieces 3
+kill -TERM $pid
+status=0; wait $pid || status=$?
+[ $status -eq 143 ] || fail "SIGTERM: expected exit 143, got $status"
+"$R" sweep --status killed | grep -q "stopped part-way" || fail "status after SIGTERM: $("$R" sweep --status killed)"
+"$R" sweep long.xml --out killed --jobs 2 -q 2>/dev/null & pid=$!
+wait_for_pieces 12
+kill -KILL $pid; wait $pid 2>/dev/null || true
+sleep 0.5
+pgrep -f "run $T/killed/" >/dev/null && fail "runs outlived the killed sweep"
+"$R" sweep long.xml --out killed --jobs 2 -q || fail "restarted sweep failed"
+"$R" sweep --status killed | grep -q "^8 tasks: 8 done" || fail "after restart: $("$R" sweep --status killed)"
+for h in killed/tasks/*/history.log; do
+    for k in 0 1 2 3 4 5 6; do
+        [ "$(grep -c "^segment $k done$" "$h")" -eq 1 ] || fail "$h: segment $k not done exactly once: $(cat "$h")"
+    done
+    [ "$(grep -c "^done$" "$h")" -eq 1 ] || fail "$h: task not finished exactly once"
+done
+grep -q "^resume after segment" killed/tasks/*/history.log || fail "no task was resumed from a piece"
+"$R" sweep long.xml --out clean --jobs 1 -q || fail "uninterrupted sweep failed"
+"$R" sweep --table killed >killed.csv
+"$R" sweep --table clean >clean.csv
+cmp killed.csv clean.csv || fail "killed-and-restarted table differs from the uninterrupted one: $(diff killed.csv clean.csv)"
+
+# A failing task (too dense for the FCC start) is recorded with its error; the others finish.
+sweep_file bad.xml "0.4 1.5" 2000 2000 0
+status=0; "$R" sweep bad.xml --out bad --jobs 2 -q 2>bad.err || status=$?
+[ $status -eq 1 ] || fail "a failed task: expected exit 1, got $status"
+grep -q "too dense" bad.err || fail "the error is not reported: $(cat bad.err)"
+"$R" sweep --status bad >bad.status
+grep -q "^8 tasks: 4 done, 0 running, 4 failed" bad.status || fail "status with failures: $(cat bad.status)"
+grep -q "failed   rho1.5_alpha0.7.*too dense" bad.status || fail "status lacks the error: $(cat bad.status)"
+"$R" sweep --table bad | grep -q "^1.5,0.7,1,432,0,2,,," || fail "table row of the failed point: $("$R" sweep --table bad)"
+
+# Usage errors.
+status=0; "$R" sweep small.xml 2>/dev/null || status=$?; [ $status -eq 2 ] || fail "no --out: expected 2, got $status"
+sweep_file other.xml "0.5 0.7" 4000 8000 4000
+status=0; "$R" sweep other.xml --out local -q 2>/dev/null || status=$?
+[ $status -eq 2 ] || fail "a different sweep in a used folder: expected 2, got $status"
+echo '<Sweep><Grid density="0.4" alpha="1.7" cells="4,4,4"/><Runs/><Length production="10"/></Sweep>' >typo.xml
+status=0; "$R" sweep typo.xml --out typo 2>typo.err || status=$?
+[ $status -eq 3 ] && grep -q "alpha '1.7' outside" typo.err || fail "bad sweep file: exit $status, $(cat typo.err)"
+
+# The table drawn: one figure per key against density, a line per alpha.
+"$R" plot local.csv -o png >plot.out || fail "ricochet plot of a table failed: $(cat plot.out)"
+for key in viscosity_stress temperature compressibility_factor; do
+    [ "$(head -c 8 "png/local.$key.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "png/local.$key.png is not a PNG"
+done
+echo "ok: tables, restart after SIGTERM and SIGKILL (every piece once), failures, plots; $mpi_note"
