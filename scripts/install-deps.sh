@@ -3,7 +3,7 @@
 # everything is already there.
 set -euo pipefail
 packages=(build-essential cmake libboost-dev libboost-program-options-dev libboost-test-dev libeigen3-dev
-          zlib1g-dev libxml2-utils python3-numpy python3-matplotlib)
+          zlib1g-dev libxml2-utils python3-numpy python3-matplotlib libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
