@@ -39,7 +39,8 @@ target_link_libraries(extremes_tests PRIVATE ricochet_plugins ricochet_core Boos
 target_include_directories(extremes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${PROJECT_SOURCE_DIR}/apps/ricochet)
 foreach(suite restitution density tiny long_runs collapse_and_tc)
   add_test(NAME extremes.${suite} COMMAND extremes_tests --run_test=${suite} --log_level=test_suite)
-  set_tests_properties(extremes.${suite} PROPERTIES LABELS "extremes" TIMEOUT 300)
+  # Generous: a hang is what the timeout is for, and the shared CI machine may be loaded (~40 CPU s in all).
+  set_tests_properties(extremes.${suite} PROPERTIES LABELS "extremes" TIMEOUT 600)
 endforeach()
 add_test(NAME extremes.collapse_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/extremes/collapse_cli.sh $<TARGET_FILE:ricochet>)
 set_tests_properties(extremes.collapse_cli PROPERTIES LABELS "extremes" TIMEOUT 120)

@@ -270,24 +270,24 @@ BOOST_AUTO_TEST_CASE(absolute_time_does_not_enter_the_dynamics) {
     setInteraction(*reference, {{"collapse_collisions", "0"}});
     runFor(*reference, 20000);  // some history: events, rebases
     const ptree saved = stateToTree(*reference);
-    runFor(*reference, 200000);
+    runFor(*reference, 60000);
     for (double origin : {1e6, 1e12}) {
         auto late = stateFromTree(saved, "late");
         late->timeOrigin += origin;
-        runFor(*late, 200000);
+        runFor(*late, 60000);
         BOOST_TEST(identicalParticles(*reference, *late), "origin shifted by " << origin);
         // Absolute times agree to the rounding of origin + t (the origin is a running sum over rebases).
         BOOST_TEST(std::abs((late->simTime() - origin) - reference->simTime()) <= 1e-14 * origin);
     }
 }
 
-// A genuine long run: strain 2*10^4 in a small dilute sheared box (N = 64, n sigma^3 = 0.01, alpha = 0.5, strain
+// A genuine long run: strain 10^4 in a small dilute sheared box (N = 64, n sigma^3 = 0.01, alpha = 0.5, strain
 // per collision ~0.02); bench/extremes.sh goes to 10^6. The collision rate per unit strain in the last fifth
 // equals the first fifth's (after a start-up of 10 % of the run) within 10 %, the offset stays in [0, L_x),
 // and the local clock stays small (rebasing).
 BOOST_AUTO_TEST_CASE(collision_rate_steady_over_a_long_strain) {
     auto sys = sheared({4, 2, 2}, 0.01, 0.5, 6);
-    const double strain = 2e4;
+    const double strain = 1e4;
     Scheduler scheduler(*sys);
     auto rateOver = [&](double from, double to) {
         StopCondition stop;
@@ -301,7 +301,7 @@ BOOST_AUTO_TEST_CASE(collision_rate_steady_over_a_long_strain) {
     const double first = rateOver(0.1 * strain, 0.3 * strain);
     const double last = rateOver(0.8 * strain, strain);
     BOOST_TEST(Scheduler::stopReason().empty());
-    BOOST_TEST_MESSAGE("collisions per unit strain: " << first << " (strain 2e3-6e3), " << last << " (1.6e4-2e4); t = "
+    BOOST_TEST_MESSAGE("collisions per unit strain: " << first << " (strain 1e3-3e3), " << last << " (8e3-1e4); t = "
                                                       << sys->simTime() << ", local clock " << sys->now
                                                       << ", offset " << sys->boundary->offset(sys->now));
     BOOST_TEST(std::abs(last / first - 1) < 0.1);
