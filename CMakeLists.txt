@@ -16,11 +16,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
 
 option(RICOCHET_TESTS "Build the test suite" ON)
+include(GNUInstallDirs)
 
 add_subdirectory(core)
 add_subdirectory(plugins)
 add_subdirectory(apps)
 add_subdirectory(bench)
+include(cmake/install.cmake)
 if(RICOCHET_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,5 +1,7 @@
 # The engine: knows plugin *kinds*, never a concrete plugin.
-add_library(ricochet_core STATIC
+# A shared library: the program and every plugin library loaded into it at run time must use one copy of it
+# (one registry per kind, one set of parameter and results classes).
+add_library(ricochet_core SHARED
   src/params.cpp
   src/results.cpp
   src/state_file.cpp
@@ -8,9 +10,29 @@ add_library(ricochet_core STATIC
   src/event_queue.cpp
   src/block_average.cpp
   src/text_util.cpp
-  src/diagnostics.cpp)
+  src/diagnostics.cpp
+  src/registry.cpp
+  src/plugin_loader.cpp)
+add_library(Ricochet::core ALIAS ricochet_core)
 target_include_directories(ricochet_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
-target_link_libraries(ricochet_core PUBLIC Eigen3::Eigen Boost::boost ZLIB::ZLIB)
-set_target_properties(ricochet_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ricochet_core PUBLIC Eigen3::Eigen Boost::boost PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS})
+target_compile_features(ricochet_core PUBLIC cxx_std_20)
+# Nothing interposes the engine's functions: let calls inside it be direct (as in a static library) rather
+# than through the dynamic linker's tables.
+target_compile_options(ricochet_core PRIVATE -fno-semantic-interposition)
+target_link_options(ricochet_core PRIVATE -Wl,-Bsymbolic-functions)
+set_target_properties(ricochet_core PROPERTIES OUTPUT_NAME ricochet_core EXPORT_NAME core)
+
+# The plugin API: what an installed plugin may include. Engine internals (scheduler, event queue, state file,
+# diagnostics, the plugin loader) are not installed.
+set(RICOCHET_PUBLIC_HEADERS
+  plugin_api.hpp plugin_abi.hpp plugin.hpp particle.hpp system.hpp params.hpp registry.hpp results.hpp
+  block_average.hpp errors.hpp text_util.hpp)
+list(TRANSFORM RICOCHET_PUBLIC_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/include/ricochet/)
+install(FILES ${RICOCHET_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ricochet)
+install(TARGETS ricochet_core EXPORT RicochetTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

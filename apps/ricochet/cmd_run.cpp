@@ -101,6 +101,17 @@ void printProgress(const Progress& p, bool terminal) {
     std::fflush(stderr);
 }
 
+/// --equilibrate: the first collisions run as usual, then every output's statistics are reset (the
+/// Output::onReset hook), so averages cover only what follows. The state itself goes on as in one run.
+void equilibrate(Scheduler& scheduler, System& system, std::uint64_t collisions, double stopTime,
+                 const std::function<void(const Progress&)>& progress) {
+    StopCondition first;
+    first.collisions = collisions;
+    first.time = stopTime;
+    scheduler.run(first, progress);
+    for (auto& output : system.outputs) output->onReset();
+}
+
 }  // namespace
 
 int run(const std::vector<std::string>& args) {
@@ -116,6 +127,8 @@ int run(const std::vector<std::string>& args) {
         ("seed", po::value<long long>(), "reseed the random generator stored in the state")
         ("add-output", po::value<std::vector<std::string>>()->composing(),
          "add an output plugin TYPE[:name=value,...] (repeatable; saved with the state)")
+        ("equilibrate", po::value<long long>(),
+         "first run N collisions, then reset every output's statistics (not counted in --collisions)")
         ("snapshot-every-collisions", po::value<long long>(), "write a numbered state and partial results every N collisions")
         ("snapshot-every-time", po::value<double>(), "... and/or every T of simulated time")
         ("keep", po::value<int>(), "keep only the last K snapshots")
@@ -130,7 +143,7 @@ int run(const std::vector<std::string>& args) {
     }
     const std::string input = vm["input"].as<std::string>();
     std::unique_ptr<System> system = loadState(input);
-    for (const char* name : {"collisions", "seed", "snapshot-every-collisions"})
+    for (const char* name : {"collisions", "seed", "snapshot-every-collisions", "equilibrate"})
         if (vm.count(name) && vm[name].as<long long>() < (std::string(name) == "seed" ? 0 : 1)) {
             std::fprintf(stderr, "ricochet run: --%s %lld: must be %s\n", name, vm[name].as<long long>(),
                          std::string(name) == "seed" ? "non-negative" : "positive");
@@ -173,6 +186,11 @@ int run(const std::vector<std::string>& args) {
     }
     std::string failure;
     try {
+        if (vm.count("equilibrate")) {
+            const auto equilibration = std::uint64_t(vm["equilibrate"].as<long long>());
+            equilibrate(scheduler, *system, equilibration, stop.time, progress);
+            if (stop.collisions != UINT64_MAX) stop.collisions += equilibration;
+        }
         double nextSnapshotTime = everyTime > 0 ? system->simTime() + everyTime : INFINITY;
         while (true) {
             StopCondition chunk = stop;

@@ -1,5 +1,7 @@
 #pragma once
 // Shared command-line parsing: --help text, one-line errors and exit status 2 for bad options.
+#include "ricochet/plugin_loader.hpp"
+
 #include <boost/program_options.hpp>
 
 #include <cstdio>
@@ -12,15 +14,37 @@ namespace ricochet::cli {
 
 namespace po = boost::program_options;
 
+/// Options of every command that can name a plugin: plugin libraries to load first (doc/writing-plugins.md).
+inline po::options_description pluginLibraryOptions() {
+    po::options_description options("plugin libraries");
+    options.add_options()
+        ("load-plugin", po::value<std::vector<std::string>>()->composing()->value_name("LIB"),
+         "load the plugins of library LIB (a .so built with ricochet_add_plugin) before anything else (repeatable)")
+        ("no-auto-load", "do not load the plugin libraries a state file records for its plugins");
+    return options;
+}
+
+/// Loads what --load-plugin names; throws InputError (exit status 3) for a library that cannot be used.
+inline void loadPluginLibraries(const po::variables_map& vm) {
+    setAutoLoadRecordedLibraries(!vm.count("no-auto-load"));
+    if (vm.count("load-plugin"))
+        for (const auto& library : vm["load-plugin"].as<std::vector<std::string>>()) loadPluginLibrary(library);
+}
+
 /// Parses `args`; returns an exit status if the command should stop (help printed or bad options).
+/// Commands that can name plugins also get the plugin library options, acted on here.
 inline std::optional<int> parseOptions(const std::string& command, const std::string& synopsis,
                                        const po::options_description& options,
                                        const po::positional_options_description& positional,
                                        const std::vector<std::string>& args, po::variables_map& vm) {
+    const bool namesPlugins = command != "plot";  // plot reads a results file only
+    po::options_description all;
+    all.add(options);
+    if (namesPlugins) all.add(pluginLibraryOptions());
     try {
-        po::store(po::command_line_parser(args).options(options).positional(positional).run(), vm);
+        po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
         if (vm.count("help")) {
-            std::cout << "usage: ricochet " << command << " " << synopsis << "\n\n" << options << "\n";
+            std::cout << "usage: ricochet " << command << " " << synopsis << "\n\n" << all << "\n";
             return 0;
         }
         po::notify(vm);
@@ -28,6 +52,7 @@ inline std::optional<int> parseOptions(const std::string& command, const std::st
         std::fprintf(stderr, "ricochet %s: %s (try 'ricochet %s --help')\n", command.c_str(), e.what(), command.c_str());
         return 2;
     }
+    if (namesPlugins) loadPluginLibraries(vm);
     return std::nullopt;
 }
 

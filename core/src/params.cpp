@@ -52,7 +52,7 @@ Config::Config(const ptree& element, const PluginSchema& schema, std::string whe
     : element_(element), schema_(schema), where_(std::move(where)) {
     if (auto attrs = element.get_child_optional("<xmlattr>")) {
         for (const auto& [name, value] : *attrs) {
-            if (name == "type" || schema.find(name)) continue;
+            if (name == "type" || name == "library" || schema.find(name)) continue;  // library: where it came from
             bool isState = std::any_of(schema.stateAttributes().begin(), schema.stateAttributes().end(),
                                        [&](const ParamSpec& s) { return s.name == name; });
             if (isState) continue;

@@ -1,6 +1,7 @@
 #include "ricochet/state_file.hpp"
 
 #include "ricochet/errors.hpp"
+#include "ricochet/plugin_loader.hpp"
 #include "ricochet/registry.hpp"
 #include "ricochet/text_util.hpp"
 
@@ -123,7 +124,9 @@ void checkColumns(const ptree& element, const std::vector<std::string>& expected
 template <class Kind>
 std::unique_ptr<Kind> makePlugin(System& system, const std::string& kind, const ptree& element, const std::string& where) {
     std::string type = attribute(element, "type", where);
-    return Registry<Kind>::instance().create(type, kind, element, where + "<" + kind + " type=\"" + type + "\">", system);
+    const std::string at = where + "<" + kind + " type=\"" + type + "\">";
+    if (!Registry<Kind>::instance().find(type)) provideRecordedPlugin(type, element, at);
+    return Registry<Kind>::instance().create(type, kind, element, at, system);
 }
 
 void loadParticles(System& system, const ptree& element, const std::string& where) {
@@ -330,6 +333,9 @@ template <class P>
 void savePlugin(ptree& parent, const std::string& tag, const P& plugin) {
     ptree& element = parent.add(tag, "");
     element.put("<xmlattr>.type", plugin.type());
+    // A plugin from a library records it, so a later load can find it again (or say what is missing).
+    const auto* entry = Registry<P>::instance().find(plugin.type());
+    if (entry && entry->origin != kBuiltIn) element.put("<xmlattr>.library", entry->origin);
     ConfigWriter writer(element);
     plugin.save(writer);
 }

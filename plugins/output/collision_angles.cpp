@@ -25,7 +25,7 @@ public:
         return schema;
     }
 
-    CollisionAngles(const Config& config, System& system)
+    CollisionAngles(const Config& config, const System& system)
         : sys_(system), bins_(config.integer("bins")), threshold_(config.real("plane_threshold")),
           block_(config.integer("block_collisions")), csvPrefix_(config.text("csv_prefix")) {
         reset();
@@ -84,7 +84,7 @@ private:
         blockSize_ = block_ > 0 ? std::uint64_t(block_) : 5 * sys_.size();
     }
 
-    System& sys_;
+    const System& sys_;
     long long bins_;
     double threshold_;
     long long block_;

@@ -32,7 +32,7 @@ public:
         return schema;
     }
 
-    CollisionTimes(const Config& config, System& system)
+    CollisionTimes(const Config& config, const System& system)
         : sys_(system), nText_(config.text("n")), range_(config.real("range")), bins_(config.integer("bins")),
           fineRange_(config.real("fine_range")), fineBins_(config.integer("fine_bins")),
           csvPrefix_(config.text("csv_prefix")) {
@@ -143,7 +143,7 @@ private:
         counts_[p] = c + 1;
     }
 
-    System& sys_;
+    const System& sys_;
     std::string nText_;
     double range_;
     long long bins_;

@@ -24,7 +24,7 @@ public:
         return schema;
     }
 
-    EnergyLoss(const Config& config, System& system)
+    EnergyLoss(const Config& config, const System& system)
         : sys_(system), range_(config.real("range")), bins_(config.integer("bins")),
           fineRange_(config.real("fine_range")), fineBins_(config.integer("fine_bins")),
           csvPrefix_(config.text("csv_prefix")) {
@@ -73,7 +73,7 @@ private:
         normal_ = dist::ScaledSampler(range_, std::size_t(bins_), fineRange_, std::size_t(fineBins_));
     }
 
-    System& sys_;
+    const System& sys_;
     double range_;
     long long bins_;
     double fineRange_;

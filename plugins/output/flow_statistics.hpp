@@ -25,7 +25,7 @@ public:
         double meanFreeTime = NAN, meanFreePath = NAN, energyLossPerCollision = NAN, dissipationRate = NAN;
     };
 
-    explicit FlowStatistics(System& system) : sys_(system) {}
+    explicit FlowStatistics(const System& system) : sys_(system) {}
 
     void start(double now, std::uint64_t blockCollisions) {
         blockSize_ = blockCollisions > 0 ? blockCollisions : 5 * sys_.size();
@@ -106,7 +106,7 @@ private:
         begin = t;
     }
 
-    System& sys_;
+    const System& sys_;
     std::uint64_t blockSize_ = 1, inBlock_ = 0;
     BlockAverage stats_;
     double lastTime_ = 0;

@@ -25,7 +25,7 @@ public:
         return schema;
     }
 
-    Shear(const Config& config, System& system)
+    Shear(const Config& config, const System& system)
         : sys_(system), block_(config.integer("block_collisions")), tolerance_(config.real("steady_tolerance")),
           flow_(system) {
         if (sys_.dynamics->shearRate() <= 0)
@@ -118,7 +118,7 @@ private:
         return {drift, std::abs(t2 - t1) > 4 * std::sqrt(e1 * e1 + e2 * e2)};
     }
 
-    System& sys_;
+    const System& sys_;
     long long block_;
     double tolerance_;
     FlowStatistics flow_;

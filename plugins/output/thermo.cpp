@@ -16,7 +16,7 @@ public:
         return schema;
     }
 
-    Thermo(const Config& config, System& system)
+    Thermo(const Config& config, const System& system)
         : sys_(system), block_(config.integer("block_collisions")), flow_(system) {}
 
     const PluginSchema& schema() const override { return describe(); }
@@ -57,7 +57,7 @@ public:
     }
 
 private:
-    System& sys_;
+    const System& sys_;
     long long block_;
     FlowStatistics flow_;
     double energyStart_ = 0;

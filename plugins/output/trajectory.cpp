@@ -37,7 +37,7 @@ public:
         return schema;
     }
 
-    Trajectory(const Config& config, System& system)
+    Trajectory(const Config& config, const System& system)
         : sys_(system), file_(config.text("file")), interval_(config.real("interval")),
           maxFrames_(config.integer("max_frames")), append_(config.boolean("append")), cell_(config.text("cell")) {
         if (!(interval_ > 0)) config.fail("interval", "must be positive");
@@ -116,7 +116,7 @@ private:
         out_ = nullptr;
     }
 
-    System& sys_;
+    const System& sys_;
     std::string file_;
     double interval_;
     long long maxFrames_;

@@ -23,7 +23,7 @@ public:
         return schema;
     }
 
-    VelocityDistribution(const Config& config, System& system)
+    VelocityDistribution(const Config& config, const System& system)
         : sys_(system), interval_(config.real("interval")), range_(config.real("range")),
           bins_(config.integer("bins")), csvPrefix_(config.text("csv_prefix")) {
         if (!(interval_ > 0)) config.fail("interval", "must be positive");
@@ -89,7 +89,7 @@ private:
         samples_ = 0;
     }
 
-    System& sys_;
+    const System& sys_;
     double interval_, range_;
     long long bins_;
     std::string csvPrefix_;

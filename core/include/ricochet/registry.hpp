@@ -2,6 +2,7 @@
 // One registry per plugin kind. A plugin registers itself with one line in its own source file:
 //     RICOCHET_REGISTER_PLUGIN(Interaction, HardSphere)
 // Plugins are compiled into an object library (not a static archive), so the registration is never dropped.
+// Plugins in a separately built library register through its entry point instead (ricochet/plugin_abi.hpp).
 #include "ricochet/errors.hpp"
 #include "ricochet/params.hpp"
 #include "ricochet/text_util.hpp"
@@ -16,6 +17,9 @@ namespace ricochet {
 
 class System;
 
+/// The origin of plugins compiled into the program.
+inline const std::string kBuiltIn = "built-in";
+
 template <class Kind>
 class Registry {
 public:
@@ -26,12 +30,14 @@ public:
         std::string origin;  ///< "built-in" or the library it was loaded from
     };
 
+    /// The registry of this kind. For the plugin kinds of plugin.hpp this is specialised below and defined in
+    /// the core library, never in a header, so the program and every plugin library loaded into it share one.
     static Registry& instance() {
         static Registry registry;
         return registry;
     }
 
-    bool add(const PluginSchema& schema, Factory make, std::string origin = "built-in") {
+    bool add(const PluginSchema& schema, Factory make, std::string origin = kBuiltIn) {
         auto [it, inserted] = entries_.emplace(schema.type(), Entry{&schema, std::move(make), origin});
         if (!inserted)
             throw InputError("plugin type '" + schema.type() + "' (" + schema.kind() + ") registered twice: by " +
@@ -70,6 +76,19 @@ public:
 private:
     std::map<std::string, Entry> entries_;
 };
+
+class Dynamics;
+class Boundary;
+class Interaction;
+class Neighbourhood;
+class SystemEvent;
+class Output;
+template <> Registry<Dynamics>& Registry<Dynamics>::instance();
+template <> Registry<Boundary>& Registry<Boundary>::instance();
+template <> Registry<Interaction>& Registry<Interaction>::instance();
+template <> Registry<Neighbourhood>& Registry<Neighbourhood>::instance();
+template <> Registry<SystemEvent>& Registry<SystemEvent>::instance();
+template <> Registry<Output>& Registry<Output>::instance();
 
 /// Registers class `Class` (with `static const PluginSchema& describe()` and a constructor taking
 /// (const Config&, System&)) as a plugin of kind `Kind`.

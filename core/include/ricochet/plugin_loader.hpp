@@ -1,0 +1,31 @@
+#pragma once
+// Loads plugin libraries at run time (dlopen) into the registries the built-in plugins use. Part of the
+// engine, not of the plugin API: a plugin never includes this.
+#include "ricochet/params.hpp"
+
+#include <string>
+#include <vector>
+
+namespace ricochet {
+
+struct LoadedLibrary {
+    std::string path;                ///< absolute, symbolic links resolved: what a saved state records
+    std::vector<std::string> types;  ///< plugin types it registered
+};
+
+/// Opens `path`, checks its entry point and ABI version (ricochet/plugin_abi.hpp) and lets it register its
+/// plugins. Loading a library that is already loaded does nothing. Throws InputError with a message that says
+/// what is wrong and what to do (no such file, not a plugin library, built against another ABI version).
+const LoadedLibrary& loadPluginLibrary(const std::string& path);
+const std::vector<LoadedLibrary>& loadedPluginLibraries();
+
+/// Whether a state file's `library` attributes are loaded automatically when the plugin they name is not
+/// registered (on unless the user says otherwise: loading a library runs its code).
+void setAutoLoadRecordedLibraries(bool enabled);
+
+/// Called when a state names a plugin `type` that is not registered (`where`: the element, for messages). If the element records the
+/// library it came from (`library="..."`), loads it when allowed and possible, otherwise throws an
+/// InputError naming that library. Without a record it does nothing (the caller reports an unknown type).
+void provideRecordedPlugin(const std::string& type, const ptree& element, const std::string& where);
+
+}  // namespace ricochet
