@@ -2,7 +2,7 @@
 //
 //   ricochet_bench [--cells N | --cells NX,NY,NZ] [--density n] [--phi packing_fraction]
 //                  [--collisions C] [--equilibrate E] [--per-particle] [--order shuffled|lattice]
-//                  [--no-output] [--repeat R] [--seed S]
+//                  [--no-output] [--repeat R] [--seed S] [--neighbourhood TYPE[:param=value,...]]
 //
 // The state is 4*NX*NY*NZ particles on an FCC lattice (apps/ricochet/generate.hpp). It is equilibrated for
 // E collisions (default 5 per particle), then the same Scheduler runs C more collisions (default 20 per particle,
@@ -50,7 +50,7 @@ double cpuSeconds() {
     std::fprintf(status ? stderr : stdout,
                  "usage: ricochet_bench [--cells N|NX,NY,NZ] [--density n | --phi f] [--collisions C]\n"
                  "                      [--equilibrate E] [--per-particle] [--order shuffled|lattice]\n"
-                 "                      [--no-output] [--repeat R] [--seed S]\n");
+                 "                      [--no-output] [--repeat R] [--seed S] [--neighbourhood TYPE[:param=value,...]]\n");
     std::exit(status);
 }
 
@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
     double collisions = -1, equilibrate = -1;
     bool perParticle = false, shuffled = true, outputs = true;
     int repeat = 1;
+    std::string neighbourhood;
     for (int k = 1; k < argc; ++k) {
         std::string a = argv[k];
         auto value = [&]() -> std::string {
@@ -87,6 +88,7 @@ int main(int argc, char** argv) {
             else usage(2);
         } else if (a == "--no-output") outputs = false;
         else if (a == "--repeat") repeat = std::max(1, std::atoi(value().c_str()));
+        else if (a == "--neighbourhood") neighbourhood = value();
         else if (a == "--seed") spec.seed = std::strtoull(value().c_str(), nullptr, 10);
         else usage(2);
     }
@@ -100,9 +102,11 @@ int main(int argc, char** argv) {
     else if (perParticle) equilibrate *= n;
     if (shuffled) std::shuffle(sys.particles.begin(), sys.particles.end(), sys.rng);
     if (!outputs) sys.outputs.clear();
+    if (!neighbourhood.empty()) addPluginSpec(sys, "Neighbourhood", neighbourhood);
 
-    std::printf("# N = %zu, n sigma^3 = %.6g (phi = %.4g), order %s, outputs %s\n", sys.size(), sys.numberDensity(),
-                sys.numberDensity() * M_PI / 6, shuffled ? "shuffled" : "lattice", outputs ? "Thermo" : "none");
+    std::printf("# N = %zu, n sigma^3 = %.6g (phi = %.4g), order %s, outputs %s, neighbourhood %s\n", sys.size(),
+                sys.numberDensity(), sys.numberDensity() * M_PI / 6, shuffled ? "shuffled" : "lattice",
+                outputs ? "Thermo" : "none", sys.neighbourhood->type().c_str());
     // One scheduler throughout: a fresh one would rebuild cells from positions, and the particles that sit
     // exactly on a face then all cross at once (a start-up burst that is not what a long run costs).
     // Its collision and event counts accumulate over run() calls (a stop is counted from the call), so each

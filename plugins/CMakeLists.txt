@@ -9,6 +9,7 @@ add_library(ricochet_plugins OBJECT
   system/enskog_dsmc.cpp
   interaction/hard_sphere.cpp
   neighbourhood/cell_list.cpp
+  neighbourhood/neighbour_list.cpp
   boundary/lees_edwards.cpp
   dynamics/sllod.cpp
   output/thermo.cpp

@@ -55,6 +55,9 @@ int init(const std::vector<std::string>& args) {
         ("diameter", po::value<double>()->default_value(1.0), "particle diameter sigma")
         ("species", po::value<std::string>(), "mixture NAME:MASS:DIAMETER:FRACTION,... (replaces --mass/--diameter)")
         ("seed", po::value<long long>()->default_value(1), "random seed (velocities, and any later randomness)")
+        ("neighbourhood", po::value<std::string>()->default_value("auto"),
+         "TYPE[:name=value,...] that finds collision partners; auto: NeighbourList for periodic boxes at "
+         "n sigma^3 >= 0.6, CellList otherwise")
         ("add-output", po::value<std::vector<std::string>>()->composing(),
          "add an output plugin TYPE[:name=value,...] besides the default one (repeatable)")
         ("output,o", po::value<std::string>()->required(), "state file to write (.xml.gz, or .xml uncompressed)");
@@ -86,6 +89,7 @@ int init(const std::vector<std::string>& args) {
             spec.temperature = vm["temperature"].as<double>();
             spec.shearRate = vm["shear-rate"].as<double>();
             spec.seed = std::uint64_t(vm["seed"].as<long long>());
+            spec.neighbourhood = vm["neighbourhood"].as<std::string>();
             if (vm.count("species")) spec.species = parseSpecies(vm["species"].as<std::string>());
             else spec.species = {{Species{"A", vm["mass"].as<double>(), vm["diameter"].as<double>()}, 1.0}};
             system = makeLatticeState(spec);

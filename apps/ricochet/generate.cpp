@@ -17,6 +17,12 @@ void addPlugin(System& system, const std::string& kind, const std::string& type,
     addPluginFromTree(system, kind, element, "init: ");
 }
 
+std::string chooseNeighbourhood(double density, double shearRate, const Vec3& box, double maxDiameter) {
+    const double defaultShell = 0.5;  // NeighbourList's default
+    const bool roomy = box.minCoeff() >= 3 * (maxDiameter + defaultShell) * (1 + 1e-6);
+    return shearRate == 0 && density >= 0.6 && roomy ? "NeighbourList" : "CellList";
+}
+
 void addPluginSpec(System& system, const std::string& kind, const std::string& spec) {
     const auto colon = spec.find(':');
     const std::string type = spec.substr(0, colon);
@@ -117,7 +123,9 @@ std::unique_ptr<System> makeLatticeState(const LatticeSpec& spec) {
         addPlugin(sys, "Dynamics", "Newtonian", {});
     }
     addPlugin(sys, "Interaction", "HardSphere", {{"alpha", formatDouble(spec.alpha)}});
-    addPlugin(sys, "Neighbourhood", "CellList", {});
+    const std::string neighbourhood =
+        spec.neighbourhood == "auto" ? chooseNeighbourhood(spec.density, spec.shearRate, L, maxDiameter) : spec.neighbourhood;
+    addPluginSpec(sys, "Neighbourhood", neighbourhood);
     addPlugin(sys, "Output", spec.shearRate > 0 ? "Shear" : "Thermo", {});
     return system;
 }

@@ -22,7 +22,13 @@ struct LatticeSpec {
     double shearRate = 0;  ///< > 0: Lees-Edwards boundary, SLLOD dynamics and the Shear output
     std::uint64_t seed = 1;
     std::vector<SpeciesFraction> species{{Species{"A", 1, 1}, 1}};
+    /// "auto" (see chooseNeighbourhood) or a plugin TYPE[:name=value,...].
+    std::string neighbourhood = "auto";
 };
+
+/// The faster neighbourhood for a scene: NeighbourList in a periodic box at n sigma^3 >= 0.6 whose sides hold
+/// at least 3 list cells (1.4-2x faster there, doc/performance.md), CellList otherwise (sheared or dilute).
+std::string chooseNeighbourhood(double density, double shearRate, const Vec3& box, double maxDiameter);
 
 /// FCC lattice of 4 * cells particles; the box follows from the density. Velocities are Maxwell-Boltzmann,
 /// shifted to zero total momentum and rescaled to the exact temperature; under shear these are the peculiar

@@ -1,0 +1,475 @@
+// Neighbourhood "NeighbourList": each particle carries a bounding sphere of radius shell/2 around a fixed
+// centre, and a list of neighbours: the particles whose centres lie within sigma_max + shell of its own.
+// Two particles in contact are necessarily in each other's lists, so a prediction needs only the list
+// (about half the candidates of 27 cells at liquid densities). Leaving the bounding sphere, or the box, is
+// an event of the particle ("rebuild"): it is re-centred, wrapped into the box, and its list is made anew from
+// a coarse grid of centres; its old and new neighbours' lists are updated with it, so lists stay symmetric.
+//
+// Sliding (Lees-Edwards) images move relative to the centres. A particle in the top or bottom row of the grid
+// lists the images across the y boundary that come within reach while the offset moves through a window of
+// windowCells_ grid cells, and rebuilds when the offset leaves that window (as CellList's strip refresh).
+//
+// Exact continuation: a pair is in the lists if the criterion holds as seen by the one of the two that was
+// rebuilt last (inside the box the criterion is symmetric to the last bit). Each particle's centre, the
+// sequence number of its last rebuild and its offset window are saved, and the lists are made from them.
+#include "ricochet/registry.hpp"
+#include "ricochet/system.hpp"
+#include "ricochet/text_util.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+namespace ricochet {
+
+class NeighbourList : public Neighbourhood {
+public:
+    static const PluginSchema& describe() {
+        static const PluginSchema schema =
+            PluginSchema("Neighbourhood", "NeighbourList",
+                         "Neighbour lists with a shell; leaving one's shell, the box or (sheared) one's offset window "
+                         "is a particle event. Fastest for dense systems (n sigma^3 >= 0.6).")
+                .real("shell", "0.5", "sigma",
+                      "skin added to sigma_max: particles whose centres are within sigma_max + shell are neighbours",
+                      1e-6, 10)
+                .integer("window", "2",
+                         "sheared boxes: cells of sigma_max + shell that the offset may move before a particle next to "
+                         "the sliding boundary rebuilds its list (wider: fewer rebuilds, longer lists there)",
+                         2, 64);
+        return schema;
+    }
+
+    NeighbourList(const Config& config, System& system)
+        : sys_(system), shell_(config.real("shell")), windowCells_(int(config.integer("window"))) {}
+
+    const PluginSchema& schema() const override { return describe(); }
+    void save(ConfigWriter& out) const override { out.set("shell", shell_).set("window", (long long)windowCells_); }
+
+    void build() override {
+        if (sys_.size() > kMaxParticles)
+            throw InputError("NeighbourList: at most " + std::to_string(kMaxParticles) + " particles (this state has " +
+                             std::to_string(sys_.size()) + "); use Neighbourhood CellList");
+        sliding_ = sys_.boundary->slidingVelocity() != 0;
+        if (sys_.boundary->slidingVelocity() < 0)
+            throw InputError("NeighbourList: a negative sliding velocity is not supported; use Neighbourhood CellList");
+        const double cutoff = sys_.interaction->range() + shell_;
+        cutoff2_ = cutoff * cutoff;
+        // A hair inside shell/2, so that rounding in the exit time can never take a particle past it.
+        exitRadius2_ = std::pow(0.5 * shell_ * (1 - 1e-9), 2);
+        setUpGrid(cutoff);
+        placeCentres();
+        buildAllLists();
+    }
+
+    void gather(std::uint32_t i, double now, Candidates& out) const override {
+        const std::uint32_t n = length_[i];
+        const std::uint32_t* entries = entries_.data() + std::size_t(i) * capacity_;
+        const Particle* particles = sys_.particles.data();
+        if (sliding_ && inBoundaryRow(i)) return gatherAcrossSliding(i, now, out);
+        for (std::uint32_t k = 0; k < n; ++k) {
+            const std::uint32_t j = entries[k] >> kImageBits;
+            __builtin_prefetch(particles + j);
+            out.add(j, std::uint8_t(entries[k] & kImageMask));
+        }
+    }
+
+    double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {
+        const Particle& p = sys_.particles[i];
+        double best = exitTime(p, centre_[i]);
+        data = kRebuild;
+        const Vec3& L = sys_.boundary->length();
+        for (int a = 0; a < 3; ++a) {
+            const double v = p.v[a];
+            if (v == 0) continue;
+            const double dt = ((v > 0 ? L[a] : 0.0) - p.r[a]) / v;
+            const double t = p.t + (dt > 0 ? dt : 0.0);
+            if (t < best) {
+                best = t;
+                data = std::uint32_t(2 * a + (v > 0 ? 1 : 0));
+            }
+        }
+        if (sliding_ && inBoundaryRow(i)) best = std::min(best, windowEnd(i, now));  // data: kRebuild
+        return std::max(best, now);
+    }
+
+    bool execute(std::uint32_t i, std::uint32_t data, double now) override {
+        Particle& p = sys_.particles[i];
+        p.streamTo(now);
+        if (data != kRebuild) sys_.boundary->wrap(p, int(data / 2), data % 2 ? 1 : -1, now);
+        unlinkFromPartners(i);
+        moveCentre(i, p.r);
+        rebuilt_[i] = ++lastRebuild_;
+        window_[i] = sliding_ ? currentWindow(now) : 0;
+        forEachNearbyCentre(i, [&](std::uint32_t j, std::uint8_t image, double r2) {
+            if (!(r2 < cutoff2_)) return;
+            append(i, j, image);
+            append(j, i, mirrored(image));
+        });
+        return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
+    }
+
+    void saveParticleState(ptree& element) const override {
+        std::string text = "\n";
+        if (built_)
+            for (std::size_t i = 0; i < centre_.size(); ++i) text += row(centre_[i], rebuilt_[i], window_[i]);
+        else
+            for (const auto& s : loaded_) text += row(s.centre, s.rebuilt, s.window);
+        element.add("Centres", text);
+    }
+
+    void loadParticleState(const ptree& element, const std::string& where) override {
+        auto centres = element.get_child_optional("Centres");
+        if (!centres) throw InputError(where + ": a state with <Events> needs <Centres> (the list centre of each particle)");
+        std::istringstream in(centres->get_value<std::string>());
+        loaded_.clear();
+        std::string x, y, z, rebuilt, window;
+        while (in >> x >> y >> z >> rebuilt >> window) {
+            const std::string what = where + "<Centres> row " + std::to_string(loaded_.size() + 1);
+            Saved s{Vec3(parseDouble(x, what), parseDouble(y, what), parseDouble(z, what)),
+                    std::uint64_t(parseInteger(rebuilt, what)), std::int32_t(parseInteger(window, what))};
+            if (!s.centre.allFinite()) throw InputError(what + ": the centre is not a finite position");
+            loaded_.push_back(s);
+        }
+        if (!in.eof() || loaded_.size() != sys_.size())
+            throw InputError(where + "<Centres>: expected " + std::to_string(sys_.size()) +
+                             " rows of 5 numbers (x y z rebuild window), read " + std::to_string(loaded_.size()));
+    }
+
+    void forgetParticleState() override {
+        loaded_.clear();
+        built_ = false;
+    }
+
+private:
+    static constexpr std::uint32_t kRebuild = 6;
+    /// A list entry packs the neighbour's id and its image code (< 75) in one word: compact lists matter more
+    /// than the 2^25 particles this allows.
+    static constexpr int kImageBits = 7;
+    static constexpr std::uint32_t kImageMask = (1u << kImageBits) - 1;
+    static constexpr std::size_t kMaxParticles = std::size_t(1) << (32 - kImageBits);
+    static constexpr std::uint32_t kSpare = 8;
+    static std::uint32_t entry(std::uint32_t j, std::uint8_t image) { return (j << kImageBits) | image; }
+
+    struct Saved {
+        Vec3 centre;
+        std::uint64_t rebuilt;
+        std::int32_t window;
+    };
+    static std::string row(const Vec3& c, std::uint64_t rebuilt, std::int32_t window) {
+        return formatDouble(c.x()) + " " + formatDouble(c.y()) + " " + formatDouble(c.z()) + " " + std::to_string(rebuilt) +
+               " " + std::to_string(window) + "\n";
+    }
+
+    /// Time at which p, moving on a straight line, reaches distance sqrt(exitRadius2_) from c (it is inside).
+    double exitTime(const Particle& p, const Vec3& c) const {
+        const double dx = p.r.x() - c.x(), dy = p.r.y() - c.y(), dz = p.r.z() - c.z();
+        const double vx = p.v.x(), vy = p.v.y(), vz = p.v.z();
+        const double v2 = (vx * vx + vy * vy) + vz * vz;
+        if (v2 == 0) return INFINITY;
+        const double q = (dx * vx + dy * vy) + dz * vz;
+        const double room = exitRadius2_ - ((dx * dx + dy * dy) + dz * dz);
+        if (room <= 0) return p.t;  // already out (only by rounding): leave now
+        const double root = std::sqrt(q * q + v2 * room);
+        return p.t + (q <= 0 ? (root - q) / v2 : room / (q + root));  // the cancellation-free root
+    }
+
+    // --- Offset windows (sliding images only) --------------------------------------------------------
+    /// The window of a list made now: offsets [w * width, (w + windowCells_) * width], w in [0, n_x).
+    std::int32_t currentWindow(double now) const {
+        const int w = int(std::floor(sys_.boundary->offset(now) / width_[0]));
+        return std::clamp(w, 0, n_[0] - 1);
+    }
+    /// The offset now, less the start of i's window, unwrapped (the offset is kept modulo L_x).
+    double offsetIntoWindow(std::uint32_t i, double now) const {
+        const double Lx = sys_.boundary->length().x();
+        double d = sys_.boundary->offset(now) - window_[i] * width_[0];
+        if (d < -0.5 * Lx) d += Lx;
+        return d;
+    }
+    double windowEnd(std::uint32_t i, double now) const {
+        const double left = windowCells_ * width_[0] - offsetIntoWindow(i, now);
+        return now + std::max(left, 0.0) / sys_.boundary->slidingVelocity();
+    }
+    /// The x image of a partner across the sliding boundary depends on the offset now (kept modulo L_x, it
+    /// jumps by L_x once in a while): it is taken afresh from the centres, which are within reach of each other.
+    void gatherAcrossSliding(std::uint32_t i, double now, Candidates& out) const {
+        const std::uint32_t* entries = entries_.data() + std::size_t(i) * capacity_;
+        const double offset = sys_.boundary->offset(now), Lx = sys_.boundary->length().x();
+        for (std::uint32_t k = 0; k < length_[i]; ++k) {
+            const std::uint32_t j = entries[k] >> kImageBits;
+            std::uint8_t image = std::uint8_t(entries[k] & kImageMask);
+            const int ny = ImageCode::ny(image);
+            if (ny != 0) {
+                const int nx = int(std::rint((centre_[i].x() - centre_[j].x() - ny * offset) / Lx));
+                image = ImageCode::pack(nx, ny, ImageCode::nz(image));
+            }
+            __builtin_prefetch(sys_.particles.data() + j);
+            out.add(j, image);
+        }
+    }
+    bool inBoundaryRow(std::uint32_t i) const {
+        const int ky = int((cellOf_[i] / std::uint32_t(n_[0])) % std::uint32_t(n_[1]));
+        return ky == 0 || ky == n_[1] - 1;
+    }
+
+    void setUpGrid(double cutoff) {
+        const Vec3& L = sys_.boundary->length();
+        for (int a = 0; a < 3; ++a) {
+            n_[a] = int(std::floor(L[a] / (cutoff * (1 + 1e-9))));
+            if (n_[a] < 3)
+                throw InputError("NeighbourList: the box is too small: L_" + std::string(1, "xyz"[a]) + " = " +
+                                 formatDouble(L[a]) + " holds " + std::to_string(n_[a]) + " cells of sigma_max + shell = " +
+                                 formatDouble(cutoff) + " (at least 3 are needed); use more particles or a smaller shell");
+            width_[a] = L[a] / n_[a];
+        }
+        if (sliding_ && n_[0] < 3 + windowCells_)
+            throw InputError("NeighbourList: with Lees-Edwards images the box needs at least " +
+                             std::to_string(3 + windowCells_) + " cells of sigma_max + shell along x (L_x = " +
+                             formatDouble(L.x()) + " holds " + std::to_string(n_[0]) + "); use more particles along x");
+        windowMargin_ = 1e-9 * L.x();
+    }
+
+    /// Centres, in order of preference: the saved ones, the ones this list already has (a new scheduler on
+    /// the same system), the positions (a new or edited state: all "rebuilt" at once, sequence 0).
+    void placeCentres() {
+        if (loaded_.empty() && built_ && centre_.size() == sys_.size())
+            for (std::size_t i = 0; i < sys_.size(); ++i) loaded_.push_back({centre_[i], rebuilt_[i], window_[i]});
+        centre_.resize(sys_.size());
+        rebuilt_.assign(sys_.size(), 0);
+        window_.assign(sys_.size(), sliding_ ? currentWindow(sys_.now) : 0);
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) {
+            if (loaded_.empty()) {
+                centre_[i] = sys_.particles[i].r;
+            } else {
+                centre_[i] = loaded_[i].centre;
+                rebuilt_[i] = loaded_[i].rebuilt;
+                window_[i] = loaded_[i].window;
+                if (window_[i] < 0 || window_[i] >= n_[0])
+                    throw InputError("NeighbourList: saved window " + std::to_string(window_[i]) + " of particle " +
+                                     std::to_string(i) + " is outside [0, " + std::to_string(n_[0]) + ")");
+            }
+        }
+        loaded_.clear();
+        built_ = true;
+        lastRebuild_ = rebuilt_.empty() ? 0 : *std::max_element(rebuilt_.begin(), rebuilt_.end());
+        const std::size_t cells = std::size_t(n_[0]) * n_[1] * n_[2];
+        cellOf_.assign(sys_.size(), 0);
+        std::vector<std::uint32_t> fill(cells, 0);
+        std::uint32_t fullest = 0;
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) {
+            cellOf_[i] = cellOfPosition(centre_[i]);
+            fullest = std::max(fullest, ++fill[cellOf_[i]]);
+        }
+        layoutCells(std::max<std::uint32_t>(7, (fullest + 1) | 3u));
+    }
+
+    /// Whether i (rather than j) decides about the pair: the one rebuilt last; the higher id at a tie.
+    bool decides(std::uint32_t i, std::uint32_t j) const {
+        return rebuilt_[i] != rebuilt_[j] ? rebuilt_[i] > rebuilt_[j] : i > j;
+    }
+
+    void buildAllLists() {
+        length_.assign(sys_.size(), 0);
+        capacity_ = 0;
+        for (int pass = 0; pass < 2; ++pass) {
+            // Pass 0 counts, so that the longest list (with room for a few more) sets the capacity.
+            for (std::uint32_t i = 0; i < sys_.size(); ++i)
+                forEachNearbyCentre(i, [&](std::uint32_t j, std::uint8_t image, double r2) {
+                    if (!(r2 < cutoff2_) || !decides(i, j)) return;
+                    if (pass == 0) {
+                        ++length_[i], ++length_[j];
+                        return;
+                    }
+                    append(i, j, image);
+                    append(j, i, mirrored(image));
+                });
+            if (pass == 0) {
+                const std::uint32_t longest = length_.empty() ? 0 : *std::max_element(length_.begin(), length_.end());
+                capacity_ = (longest + kSpare + 3) & ~3u;
+                entries_.assign(std::size_t(sys_.size()) * capacity_, 0);
+                length_.assign(sys_.size(), 0);
+            }
+        }
+    }
+
+    /// Calls visit(j, image, r2) for every other centre that may be within reach of i's, with r2 the squared
+    /// distance from i's centre to that image of j's centre (across a sliding boundary: the least over i's
+    /// offset window). The difference is taken centre minus centre, then the image is applied, so inside
+    /// the box i and j obtain exactly opposite vectors: the criterion is symmetric to the last bit.
+    template <class Visit>
+    void forEachNearbyCentre(std::uint32_t i, Visit&& visit) const {
+        int k[3];
+        coords(cellOf_[i], k);
+        for (int dz = -1; dz <= 1; ++dz) {
+            int z = k[2] + dz, nz = 0;
+            wrapIndex(z, nz, n_[2]);
+            for (int dy = -1; dy <= 1; ++dy) {
+                int y = k[1] + dy, ny = 0;
+                wrapIndex(y, ny, n_[1]);
+                if (sliding_ && ny != 0) {
+                    visitStrip(i, k[0], y, z, ny, nz, visit);
+                    continue;
+                }
+                for (int dx = -1; dx <= 1; ++dx) {
+                    int x = k[0] + dx, nx = 0;
+                    wrapIndex(x, nx, n_[0]);
+                    visitCell(i, index(x, y, z), nx, ny, nz, visit);
+                }
+            }
+        }
+    }
+
+    /// Across the sliding boundary: the 3 + windowCells_ cells of the row whose images come within one cell
+    /// of i's column while the offset is in i's window (ny = +1: images at x + offset; ny = -1: x - offset).
+    template <class Visit>
+    void visitStrip(std::uint32_t i, int kx, int y, int z, int ny, int nz, Visit& visit) const {
+        const int w = window_[i];
+        const int first = ny > 0 ? kx - 1 - windowCells_ - w : kx - 1 + w;
+        for (int d = 0; d < 3 + windowCells_; ++d) {
+            const int raw = first + d;
+            const int x = ((raw % n_[0]) + n_[0]) % n_[0];
+            visitCell(i, index(x, y, z), (raw - x) / n_[0], ny, nz, visit);
+        }
+    }
+
+    template <class Visit>
+    void visitCell(std::uint32_t i, int cell, int nx, int ny, int nz, Visit& visit) const {
+        const std::uint32_t* block = cells_.data() + std::size_t(cell) * stride_;
+        const std::uint8_t image = ImageCode::pack(nx, ny, nz);
+        const Vec3& ci = centre_[i];
+        const Vec3& L = sys_.boundary->length();
+        for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
+            const std::uint32_t j = block[s];
+            if (j == i) continue;
+            const Vec3& cj = centre_[j];
+            double ex = ci.x() - cj.x(), ey = ci.y() - cj.y(), ez = ci.z() - cj.z();
+            if (nx) ex -= nx * L.x();
+            if (ny) ey -= ny * L.y();
+            if (nz) ez -= nz * L.z();
+            if (sliding_ && ny) ex = nearestOverWindow(i, ex, ny);
+            visit(j, image, (ex * ex + ey * ey) + ez * ez);
+        }
+    }
+
+    /// x separation ex - ny * offset closest to zero for offsets in i's window (with a margin for rounding).
+    double nearestOverWindow(std::uint32_t i, double ex, int ny) const {
+        const double start = window_[i] * width_[0] - windowMargin_;
+        const double end = (window_[i] + windowCells_) * width_[0] + windowMargin_;
+        const double a = ex - ny * start, b = ex - ny * end;
+        if ((a > 0) != (b > 0)) return 0;
+        return std::min(std::fabs(a), std::fabs(b));
+    }
+
+    /// Removes i from the lists of its neighbours and empties its own.
+    void unlinkFromPartners(std::uint32_t i) {
+        const std::uint32_t* entries = entries_.data() + std::size_t(i) * capacity_;
+        for (std::uint32_t k = 0; k < length_[i]; ++k) {
+            const std::uint32_t j = entries[k] >> kImageBits;
+            std::uint32_t* list = entries_.data() + std::size_t(j) * capacity_;
+            const std::uint32_t last = --length_[j];
+            for (std::uint32_t s = 0; s <= last; ++s)
+                if (list[s] >> kImageBits == i) {
+                    list[s] = list[last];
+                    break;
+                }
+        }
+        length_[i] = 0;
+    }
+
+    void append(std::uint32_t i, std::uint32_t j, std::uint8_t image) {
+        if (length_[i] == capacity_) grow();
+        entries_[std::size_t(i) * capacity_ + length_[i]++] = entry(j, image);
+    }
+
+    /// A list is full: every list gets kSpare more places (rare: O(N)).
+    void grow() {
+        const std::uint32_t old = capacity_;
+        capacity_ += kSpare;
+        std::vector<std::uint32_t> entries(std::size_t(sys_.size()) * capacity_);
+        for (std::size_t i = 0; i < sys_.size(); ++i)
+            std::memcpy(&entries[i * capacity_], &entries_[i * old], length_[i] * sizeof(std::uint32_t));
+        entries_.swap(entries);
+    }
+
+    static std::uint8_t mirrored(std::uint8_t image) {
+        return ImageCode::pack(-ImageCode::nx(image), -ImageCode::ny(image), -ImageCode::nz(image));
+    }
+
+    void moveCentre(std::uint32_t i, const Vec3& r) {
+        centre_[i] = r;
+        const std::uint32_t c = cellOfPosition(r);
+        if (c == cellOf_[i]) return;
+        removeFromCell(i);
+        insertIntoCell(i, c);
+    }
+
+    static void wrapIndex(int& k, int& image, int n) {
+        if (k < 0) k += n, image = -1;
+        else if (k >= n) k -= n, image = 1;
+    }
+    int index(int x, int y, int z) const { return x + n_[0] * (y + n_[1] * z); }
+    void coords(std::uint32_t c, int k[3]) const {
+        k[0] = int(c % std::uint32_t(n_[0]));
+        c /= std::uint32_t(n_[0]);
+        k[1] = int(c % std::uint32_t(n_[1]));
+        k[2] = int(c / std::uint32_t(n_[1]));
+    }
+    std::uint32_t cellOfPosition(const Vec3& r) const {
+        int k[3];
+        for (int a = 0; a < 3; ++a) k[a] = std::clamp(int(std::floor(r[a] / width_[a])), 0, n_[a] - 1);
+        return std::uint32_t(index(k[0], k[1], k[2]));
+    }
+
+    /// Grid of centres as cell blocks [count, id, id, ...], as in CellList; slot_[i] is i's place in its block.
+    void layoutCells(std::uint32_t capacity) {
+        stride_ = capacity + 1;
+        cells_.assign(std::size_t(n_[0]) * n_[1] * n_[2] * stride_, 0);
+        slot_.assign(sys_.size(), 0);
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) insertIntoCell(i, cellOf_[i]);
+    }
+    void insertIntoCell(std::uint32_t i, std::uint32_t c) {
+        cellOf_[i] = c;
+        std::uint32_t* block = cells_.data() + std::size_t(c) * stride_;
+        if (block[0] + 1 == stride_) {
+            layoutCells(2 * (stride_ - 1));  // full: double every cell's capacity (re-inserts i too)
+            return;
+        }
+        slot_[i] = ++block[0];
+        block[block[0]] = i;
+    }
+    void removeFromCell(std::uint32_t i) {
+        std::uint32_t* block = cells_.data() + std::size_t(cellOf_[i]) * stride_;
+        const std::uint32_t last = block[block[0]--];
+        block[slot_[i]] = last;
+        slot_[last] = slot_[i];
+    }
+
+    System& sys_;
+    double shell_;
+    /// Offset window of a boundary-row particle, in grid cells. At least 2, so that a window that starts a
+    /// rounding error early still lasts a cell: no rebuild loops at one instant.
+    int windowCells_;
+    double cutoff2_ = 0, exitRadius2_ = 0, windowMargin_ = 0;
+    bool sliding_ = false;
+    int n_[3] = {0, 0, 0};
+    double width_[3] = {1, 1, 1};
+    // Per particle (saved): the centre of its bounding sphere, the sequence number of its last rebuild, and
+    // its offset window.
+    std::vector<Vec3> centre_;
+    std::vector<std::uint64_t> rebuilt_;
+    std::vector<std::int32_t> window_;
+    std::uint64_t lastRebuild_ = 0;
+    std::vector<Saved> loaded_;
+    bool built_ = false;
+    // Grid of centres.
+    std::uint32_t stride_ = 1;
+    std::vector<std::uint32_t> cells_, slot_, cellOf_;
+    // Lists: particle i's neighbours are entries_[i * capacity_ + k], k < length_[i] (id and image packed).
+    std::uint32_t capacity_ = 0;
+    std::vector<std::uint32_t> length_, entries_;
+};
+
+RICOCHET_REGISTER_PLUGIN(Neighbourhood, NeighbourList)
+
+}  // namespace ricochet

@@ -1,0 +1,144 @@
+// NeighbourList: the same physics as CellList (no pair is ever missed: no overlap, energy conserved), exact
+// continuation through files (the lists are remade from the saved centres, rebuild order and windows), in a
+// periodic and in a Lees-Edwards box, and for a mixture.
+#include "generate.hpp"
+#include "ricochet/errors.hpp"
+#include "ricochet/scheduler.hpp"
+#include "ricochet/state_file.hpp"
+#include "test_support.hpp"
+
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+using namespace ricochet;
+
+namespace {
+
+void useNeighbourList(System& sys, const std::string& params = "") {
+    addPluginSpec(sys, "Neighbourhood", "NeighbourList" + params);
+}
+
+std::unique_ptr<System> dense(std::uint64_t seed) {
+    auto sys = test::lattice(5, 5, 5, 0.9, 1.0, seed);  // N = 500, L = 8.2: 5 list cells per side
+    useNeighbourList(*sys);
+    return sys;
+}
+
+std::unique_ptr<System> sheared(std::uint64_t seed) {
+    LatticeSpec spec;
+    spec.cells = {12, 3, 3};  // N = 432, box 4:1:1, L_x = 21.4: 14 list cells along x
+    spec.density = 0.7;
+    spec.alpha = 0.7;
+    spec.shearRate = 1;
+    spec.seed = seed;
+    auto sys = makeLatticeState(spec);
+    useNeighbourList(*sys);
+    return sys;
+}
+
+/// Runs in pieces, each saved to a file and loaded again; returns the final file's bytes.
+template <class Make>
+std::string piecewise(const std::string& dir, Make make, const std::vector<std::uint64_t>& pieces, const std::string& name) {
+    auto sys = make();
+    std::string path;
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+        test::runAndExport(*sys, test::collisions(pieces[k]));
+        path = dir + "/" + name + "." + std::to_string(k) + ".xml";
+        saveState(*sys, path);
+        if (k + 1 < pieces.size()) sys = loadState(path);
+    }
+    return test::readFile(path);
+}
+
+/// Runs `collisions` in chunks, checking after each that no pair overlaps (brute force over all pairs).
+void runWithoutOverlaps(System& sys, std::uint64_t collisions, int chunks) {
+    Scheduler scheduler(sys);
+    for (int c = 0; c < chunks; ++c) {
+        scheduler.run(test::collisions(collisions / chunks));
+        const double gap = test::minimumGap(sys);
+        BOOST_TEST(gap > -1e-10, "overlap " << gap << " sigma after chunk " << c);
+        if (gap <= -1e-10) return;
+    }
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(neighbour_list)
+
+BOOST_AUTO_TEST_CASE(dense_elastic_conserves_and_never_overlaps) {
+    auto sys = dense(3);
+    const double e0 = test::kineticEnergy(*sys);
+    runWithoutOverlaps(*sys, 200000, 10);
+    BOOST_TEST(std::fabs(test::kineticEnergy(*sys) / e0 - 1) < 1e-10);
+    BOOST_TEST(sys->totalMomentum().norm() < 1e-9);
+    BOOST_TEST(sys->collisions == 200000u);
+}
+
+BOOST_AUTO_TEST_CASE(same_pressure_as_cell_lists) {
+    // Two neighbourhoods, same start: different event sequences (rebuilds vs crossings), same physics. The
+    // collision rate (mean free time) at n = 0.9 differs by less than 2 % between independent runs of this size.
+    auto rate = [](bool lists) {
+        auto sys = test::lattice(5, 5, 5, 0.9, 1.0, 11);
+        if (lists) useNeighbourList(*sys);
+        Scheduler scheduler(*sys);
+        scheduler.run(test::collisions(50000));
+        const double t0 = sys->simTime();
+        scheduler.run(test::collisions(150000));
+        return 150000 / (sys->simTime() - t0);
+    };
+    const double cells = rate(false), lists = rate(true);
+    BOOST_TEST(std::fabs(lists / cells - 1) < 0.02, "collision rate " << lists << " (lists) vs " << cells << " (cells)");
+}
+
+BOOST_AUTO_TEST_CASE(continuation_is_exact_periodic) {
+    const std::string dir = test::temporaryDirectory("nl_resume");
+    auto make = [] { return dense(5); };
+    const std::string oneGo = piecewise(dir, make, {90000}, "one");
+    const std::string pieces = piecewise(dir, make, {20000, 1, 69999}, "pieces");
+    BOOST_TEST(oneGo == pieces, test::firstDifference(oneGo, pieces));
+    BOOST_TEST(oneGo.find("<Centres>") != std::string::npos);
+    std::filesystem::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_CASE(sheared_never_overlaps_and_continues_exactly) {
+    auto sys = sheared(7);
+    runWithoutOverlaps(*sys, 150000, 10);
+    // The offset has wrapped several times (L_x = 21.4, sliding velocity L_y = 5.4).
+    BOOST_TEST(sys->simTime() * sys->boundary->slidingVelocity() > 3 * sys->boundary->length().x());
+
+    const std::string dir = test::temporaryDirectory("nl_resume_sheared");
+    auto make = [] { return sheared(8); };
+    const std::string oneGo = piecewise(dir, make, {60000}, "one");
+    const std::string pieces = piecewise(dir, make, {25000, 35000}, "pieces");
+    BOOST_TEST(oneGo == pieces, test::firstDifference(oneGo, pieces));
+    std::filesystem::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_CASE(mixture_never_overlaps) {
+    LatticeSpec spec;
+    spec.cells = {5, 5, 5};
+    spec.density = 0.6;
+    spec.seed = 4;
+    spec.species = {{Species{"A", 1.0, 1.0}, 0.5}, {Species{"B", 0.3, 0.6}, 0.5}};
+    auto sys = makeLatticeState(spec);
+    useNeighbourList(*sys, ":shell=0.3");
+    const double e0 = test::kineticEnergy(*sys);
+    runWithoutOverlaps(*sys, 100000, 5);
+    BOOST_TEST(std::fabs(test::kineticEnergy(*sys) / e0 - 1) < 1e-10);
+}
+
+BOOST_AUTO_TEST_CASE(too_small_a_box_is_refused_with_the_reason) {
+    auto sys = test::lattice(2, 2, 2, 0.9, 1.0, 1);  // L = 3.3 < 3 (sigma + shell)
+    useNeighbourList(*sys);
+    try {
+        Scheduler scheduler(*sys);
+        BOOST_TEST(false, "a box of 3.3 sigma was accepted");
+    } catch (const InputError& e) {
+        BOOST_TEST(std::string(e.what()).find("NeighbourList: the box is too small") != std::string::npos, e.what());
+    }
+}
+
+BOOST_AUTO_TEST_SUITE_END()
