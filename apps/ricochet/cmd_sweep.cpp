@@ -57,9 +57,10 @@ int prepareFolder(const std::string& sweepFile, const SweepSpec& spec, const std
         return kRunFailed;
     }
     const std::string copy = dir + "/sweep.xml", text = readFile(sweepFile);
-    if (fs::exists(copy) && readFile(copy) != text) {
-        std::fprintf(stderr, "ricochet sweep: %s holds a different sweep (%s differs from %s); use another --out\n",
-                     dir.c_str(), copy.c_str(), sweepFile.c_str());
+    // Same tasks, same pieces: the folder can go on (table keys, reference and comments may have changed).
+    if (fs::exists(copy) && loadSweep(copy, false).fingerprint() != spec.fingerprint()) {
+        std::fprintf(stderr, "ricochet sweep: %s holds a different sweep (the grid, runs or lengths of %s differ from "
+                             "%s); use another --out\n", dir.c_str(), copy.c_str(), sweepFile.c_str());
         return kUsage;
     }
     writeAtomically(copy, text);

@@ -1,9 +1,6 @@
 <?xml version="1.0"?>
 <!-- A small sweep to try `ricochet sweep` in a minute or two: 2 densities x 2 coefficients of restitution,
-     N = 4*12*3*3 = 432 sheared spheres, 2 independent runs per point.
-       ricochet sweep examples/sweeps/small.xml --out small-results --jobs 2
-       ricochet sweep --table small-results > small.csv
-       ricochet plot small.csv -o small-plots                                                        -->
+     N = 4*12*3*3 = 432 sheared spheres, 2 independent runs per point. How to run it: examples/sweeps/README.md -->
 <Sweep>
   <Grid density="0.5 0.8" alpha="0.7 0.9" shear_rate="1" cells="12,3,3"/>
   <Runs count="2" first_seed="1"/>

@@ -1,12 +1,9 @@
 <?xml version="1.0"?>
 <!-- The reference study's grid: shear viscosity of sheared inelastic hard spheres, 7 densities x 6
      coefficients of restitution, N = 4*72*5*5 = 7200 in a 14.4:1:1 Lees-Edwards box, shear rate 1.
-     This is the sweep that produces doc/validation.md (scripts/validation_report.py):
-       ricochet sweep examples/sweeps/viscosity_table.xml --out viscosity --jobs 1
-       ricochet sweep --table viscosity > viscosity.csv
-       scripts/validation_report.py viscosity > doc/validation.md
-     The reference itself averages >= 10 runs of 10^7 collisions per point: on a cluster set count="10"
-     and production="1e7" (see doc/sweeps.md). -->
+     This is the sweep that produces doc/validation.md (scripts/validation_report.py; commands in
+     examples/sweeps/README.md). The reference itself averages at least 10 runs of 10^7 collisions per
+     point: on a cluster set count="10" and production="1e7" (doc/sweeps.md). -->
 <Sweep>
   <Grid density="0.4 0.5 0.6 0.7 0.8 0.9 1.0" alpha="0.4 0.5 0.6 0.7 0.8 0.9" shear_rate="1" cells="72,5,5"/>
   <Runs count="2" first_seed="7"/>

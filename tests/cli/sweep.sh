@@ -43,10 +43,16 @@ grep -q "^0.7,0.7,.*,0.4801,0.0008$" local.csv || fail "row 0.7,0.7 lacks the re
 before=$(cat local/tasks/*/history.log | wc -l)
 "$R" sweep small.xml --out local --jobs 2 -q || fail "rerun of a finished sweep failed"
 [ "$(cat local/tasks/*/history.log | wc -l)" -eq "$before" ] || fail "a finished sweep ran tasks again"
+# ... also with a comment added and a key dropped: the tasks are the same.
+sed -e 's|<Sweep>|<Sweep><!-- edited -->|' -e '/compressibility_factor/d' small.xml >edited.xml
+"$R" sweep edited.xml --out local -q || fail "an edited sweep file with the same tasks was refused"
+[ "$(cat local/tasks/*/history.log | wc -l)" -eq "$before" ] || fail "an edited sweep file ran tasks again"
+"$R" sweep --table local | head -1 | grep -q compressibility_factor && fail "the table does not follow the edited keys"
 
 # MPI ranks: the same seeds give the same table.
 if "$R" sweep --help | grep -q "MPI on" && command -v mpirun >/dev/null; then
-    export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+    # Root in CI containers, and no single-copy shared memory there (ptrace is usually restricted).
+    export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
     mpirun -n 2 --oversubscribe "$R" sweep small.xml --out mpi -q >mpi.out 2>&1 || fail "mpirun sweep failed: $(cat mpi.out)"
     "$R" sweep --table mpi >mpi.csv
     cmp local.csv mpi.csv || fail "MPI and --jobs 2 tables differ: $(diff local.csv mpi.csv)"

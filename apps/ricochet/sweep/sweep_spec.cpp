@@ -151,6 +151,13 @@ std::vector<Segment> SweepSpec::segments() const {
     return out;
 }
 
+std::string SweepSpec::fingerprint() const {
+    std::string text;
+    for (const auto& t : tasks()) text += t.id + "\n";
+    for (const auto& s : segments()) text += std::to_string(s.collisions) + (s.production ? "p\n" : "e\n");
+    return text;
+}
+
 SweepSpec loadSweep(const std::string& path, bool withReference) {
     const ptree tree = parseXml(readMaybeCompressed(path), path);
     auto root = tree.get_child_optional("Sweep");

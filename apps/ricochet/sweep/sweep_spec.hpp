@@ -44,6 +44,9 @@ struct SweepSpec {
     std::string referencePath;  ///< absolute or relative to the working directory; empty: no reference
 
     std::vector<StatePoint> points() const;
+    /// What the tasks compute (their ids and pieces): two sweep files with the same fingerprint share task
+    /// folders; keys, reference and comments may differ.
+    std::string fingerprint() const;
     std::vector<Task> tasks() const;
     std::vector<Segment> segments() const;
 };
