@@ -2,6 +2,7 @@
 #include "commands.hpp"
 #include "options.hpp"
 
+#include "ricochet/registry.hpp"
 #include "ricochet/state_file.hpp"
 #include "ricochet/text_util.hpp"
 
@@ -11,7 +12,9 @@
 namespace ricochet::cli {
 
 namespace {
-std::string describePlugin(const Plugin& plugin) {
+/// "Type (name=value, ...)", and the library it came from unless it is built in.
+template <class Kind>
+std::string describePlugin(const Kind& plugin) {
     ptree element;
     ConfigWriter writer(element);
     plugin.save(writer);
@@ -20,6 +23,8 @@ std::string describePlugin(const Plugin& plugin) {
     if (auto attrs = element.get_child_optional("<xmlattr>"))
         for (const auto& [name, value] : *attrs) params.push_back(name + "=" + value.data());
     if (!params.empty()) out += " (" + join(params, ", ") + ")";
+    const auto* entry = Registry<Kind>::instance().find(plugin.type());
+    if (entry && entry->origin != kBuiltIn) out += " from " + entry->origin;
     return out;
 }
 }  // namespace

@@ -127,7 +127,7 @@ grep -q 'bins="40"' end.xml || fail "the saved state lost the plugin's parameter
 expect 0 "continuing a state that names a loaded library" -- "$R" run end.xml --collisions 2000 -o again.xml -q
 says "loading plugin library $LIB" "automatic loading"
 expect 0 "info on such a state" -- "$R" info end.xml
-grep -q "PairSeparation (bins=40" out.txt || fail "info does not show the plugin: $(cat out.txt)"
+grep -q "PairSeparation (bins=40.* from $LIB" out.txt || fail "info does not show the plugin and its library: $(cat out.txt)"
 expect 0 "the built program (not the installed one) loads it too" -- "$built_ricochet" run end.xml --collisions 100 -q
 # ... and says which library is needed when it is gone, or when automatic loading is off.
 sed "s|library=\"$LIB\"|library=\"/nowhere/libpair_separation.so\"|" end.xml >moved.xml
@@ -138,6 +138,8 @@ says "--load-plugin" "missing library"
 expect 0 "... given explicitly instead" -- "$R" run moved.xml --collisions 10 -q --load-plugin "$LIB"
 expect 3 "automatic loading off" -- "$R" check end.xml --no-auto-load
 grep -q "not loaded" out.txt err.txt || fail "--no-auto-load: no message about the library"
+expect 0 "init with the plugin" -- "$R" init --cells 2,2,2 -o small.xml --load-plugin "$LIB" --add-output PairSeparation:bins=5
+grep -q 'type="PairSeparation" library=' small.xml || fail "init --add-output did not record the library"
 expect 0 "edit with the plugin" -- "$R" edit start.xml -o edited.xml --load-plugin "$LIB" --add-plugin PairSeparation:bins=7
 grep -q 'type="PairSeparation" library=' edited.xml || fail "edit --add-plugin did not record the library"
 
