@@ -56,7 +56,8 @@ if "$R" sweep --help | grep -q "MPI on" && command -v mpirun >/dev/null; then
     mpirun -n 2 --oversubscribe "$R" sweep small.xml --out mpi -q >mpi.out 2>&1 || fail "mpirun sweep failed: $(cat mpi.out)"
     "$R" sweep --table mpi >mpi.csv
     cmp local.csv mpi.csv || fail "MPI and --jobs 2 tables differ: $(diff local.csv mpi.csv)"
-    mpi_note="MPI and --jobs tables identical"
+    mpi_note="MPI and --jobs tables identical, a killed rank loses nothing"
+    have_mpi=1
 else
     mpi_note="MPI part skipped (ricochet built without MPI or no mpirun)"
     echo "note: $mpi_note" >&2
@@ -64,12 +65,21 @@ fi
 
 # Killed midway and started again: longer pieces so the kills land inside tasks.
 sweep_file long.xml "0.4 0.7" 20000 40000 10000
-wait_for_pieces() {  # wait until at least $1 pieces are finished in folder killed/
+wait_for_pieces() {  # wait_for_pieces N [FOLDER]: until at least N pieces are finished
     for _ in $(seq 600); do
-        [ "$(cat killed/tasks/*/history.log 2>/dev/null | grep -c "segment [1-9]* done" || true)" -ge "$1" ] && return
+        [ "$(cat "${2:-killed}"/tasks/*/history.log 2>/dev/null | grep -c "segment [1-9]* done" || true)" -ge "$1" ] && return
         sleep 0.1
     done
     fail "the sweep did not get to $1 pieces"
+}
+every_piece_once() {  # every_piece_once FOLDER
+    for h in "$1"/tasks/*/history.log; do
+        for k in 0 1 2 3 4 5 6; do
+            [ "$(grep -c "^segment $k done$" "$h")" -eq 1 ] || fail "$h: segment $k not done exactly once: $(cat "$h")"
+        done
+        [ "$(grep -c "^done$" "$h")" -eq 1 ] || fail "$h: task not finished exactly once"
+    done
+    grep -q "^resume after segment" "$1"/tasks/*/history.log || fail "$1: no task was resumed from a piece"
 }
 "$R" sweep long.xml --out killed --jobs 2 -q 2>/dev/null & pid=$!
 wait_for_pieces 3
@@ -84,17 +94,25 @@ sleep 0.5
 pgrep -f "run $T/killed/" >/dev/null && fail "runs outlived the killed sweep"
 "$R" sweep long.xml --out killed --jobs 2 -q || fail "restarted sweep failed"
 "$R" sweep --status killed | grep -q "^8 tasks: 8 done" || fail "after restart: $("$R" sweep --status killed)"
-for h in killed/tasks/*/history.log; do
-    for k in 0 1 2 3 4 5 6; do
-        [ "$(grep -c "^segment $k done$" "$h")" -eq 1 ] || fail "$h: segment $k not done exactly once: $(cat "$h")"
-    done
-    [ "$(grep -c "^done$" "$h")" -eq 1 ] || fail "$h: task not finished exactly once"
-done
-grep -q "^resume after segment" killed/tasks/*/history.log || fail "no task was resumed from a piece"
+every_piece_once killed
 "$R" sweep long.xml --out clean --jobs 1 -q || fail "uninterrupted sweep failed"
 "$R" sweep --table killed >killed.csv
 "$R" sweep --table clean >clean.csv
 cmp killed.csv clean.csv || fail "killed-and-restarted table differs from the uninterrupted one: $(diff killed.csv clean.csv)"
+
+# An MPI rank killed midway: OpenMPI ends the job, and the same command started again finishes the sweep.
+if [ -n "${have_mpi:-}" ]; then
+    mpirun -n 2 --oversubscribe "$R" sweep long.xml --out rankdied -q >rankdied.out 2>&1 & pid=$!
+    wait_for_pieces 3 rankdied
+    for p in $(pgrep -f "sweep long.xml --out rankdied"); do
+        tr '\0' '\n' </proc/$p/environ 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=1" && kill -KILL $p
+    done
+    status=0; wait $pid || status=$?
+    [ $status -ne 0 ] || fail "mpirun did not notice the killed rank"
+    mpirun -n 2 --oversubscribe "$R" sweep long.xml --out rankdied -q >rankdied.out 2>&1 || fail "MPI restart failed: $(cat rankdied.out)"
+    every_piece_once rankdied
+    "$R" sweep --table rankdied | cmp - clean.csv || fail "the table after a killed rank differs from the uninterrupted one"
+fi
 
 # A failing task (too dense for the FCC start) is recorded with its error; the others finish.
 sweep_file bad.xml "0.4 1.5" 2000 2000 0
