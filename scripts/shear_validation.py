@@ -6,6 +6,10 @@ tabulates both viscosity estimates, granular temperature, velocity ratios, Z, et
 free time, with the reference study's values (tests/data/paper_viscosity_subset.csv) and kinetic theory
 (Lun, Savage, Jeffrey & Chepurniy 1984) beside them. Standard library only.
 
+doc/validation.md itself is now made by `ricochet sweep` (examples/sweeps/viscosity_table.xml, restartable,
+several runs per point) and scripts/validation_report.py, which takes its kinetic theory from here; this
+script remains the quick way to compare MD with DSMC of the Enskog equation (--dsmc) on a few points.
+
     scripts/shear_validation.py --jobs 2 --equilibrate 2e6 --production 4e6 > doc/validation.md
 """
 import argparse
