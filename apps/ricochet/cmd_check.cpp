@@ -4,6 +4,7 @@
 
 #include "ricochet/diagnostics.hpp"
 #include "ricochet/errors.hpp"
+#include "ricochet/scheduler.hpp"
 #include "ricochet/state_file.hpp"
 #include "ricochet/text_util.hpp"
 
@@ -26,13 +27,22 @@ int check(const std::vector<std::string>& args) {
     for (const auto& path : vm["input"].as<std::vector<std::string>>()) {
         std::unique_ptr<System> system;
         try {
-            system = loadState(path);
+            system = loadState(path, LoadChecks::Structure);  // physics: every problem listed below
         } catch (const InputError& e) {
             std::printf("%s: invalid: %s\n", path.c_str(), e.what());
             status = kBadInput;
             continue;
         }
-        const auto problems = checkState(*system, vm["overlap-tolerance"].as<double>());
+        auto problems = checkState(*system, vm["overlap-tolerance"].as<double>());
+        if (problems.empty()) {
+            // Can a run start from it? (The neighbourhood's grid, saved cells and events are checked here.)
+            try {
+                verifyPhysics(*system, path);
+                Scheduler scheduler(*system);
+            } catch (const InputError& e) {
+                problems.push_back(std::string("a run cannot start: ") + e.what());
+            }
+        }
         for (const auto& p : problems) std::printf("%s: %s\n", path.c_str(), p.c_str());
         if (problems.empty()) std::printf("%s: ok (%zu particles)\n", path.c_str(), system->size());
         else status = kBadInput;

@@ -214,7 +214,7 @@ int edit(const std::vector<std::string>& args) {
     }
     // Any edit invalidates predicted events: drop them (and the cells that go with them).
     root.erase("Events");
-    root.get_child("Neighbourhood").erase("Cells");
+    for (const char* saved : {"Cells", "Centres"}) root.get_child("Neighbourhood").erase(saved);
     std::unique_ptr<System> sys;
     try {
         sys = stateFromTree(tree, input + " (edited)");

@@ -53,6 +53,15 @@ private:
     std::vector<std::string> written_;
 };
 
+/// The scheduler of a loaded state; what stops it starting (e.g. a box too small for its cells) names the file.
+Scheduler startScheduler(System& system, const std::string& input) {
+    try {
+        return Scheduler(system);
+    } catch (const InputError& e) {
+        throw InputError(input + ": " + e.what());
+    }
+}
+
 void printResults(const Results& results, const std::string& input, const Scheduler& scheduler, const std::string& path) {
     std::printf("%s: %llu collisions in %.3g s (%.3g Mcoll/s); results in %s\n", input.c_str(),
                 (unsigned long long)scheduler.runCollisions(), scheduler.wallSeconds(),
@@ -166,8 +175,11 @@ int run(const std::vector<std::string>& args) {
     const std::string output = vm.count("output") ? vm["output"].as<std::string>() : "";
     const std::string resultsPath =
         vm.count("results") ? vm["results"].as<std::string>() : stem(output.empty() ? input : output) + ".results.xml";
+    // Every output must be writable before the run starts, not found unwritable at its end.
+    for (const std::string& path : {output, resultsPath, vm.count("summary") ? vm["summary"].as<std::string>() : ""})
+        if (!path.empty()) checkWritable(path);
 
-    Scheduler scheduler(*system);
+    Scheduler scheduler = startScheduler(*system, input);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     const bool quiet = vm.count("quiet") > 0;
@@ -209,6 +221,8 @@ int run(const std::vector<std::string>& args) {
         }
     } catch (const RunError& e) {
         failure = e.what();
+    } catch (const InputError& e) {  // a snapshot could not be written: stop, and save the state as for a failure
+        failure = e.what();
     }
     if (!quiet && terminal) std::fputc('\n', stderr);
     std::signal(SIGINT, SIG_DFL);
@@ -227,8 +241,10 @@ int run(const std::vector<std::string>& args) {
     if (!failure.empty()) results.text("run", "failure", failure);
     if (!diagnosis.empty()) results.text("run", "stopped", diagnosis);
     if (gSignals) results.text("run", "interrupted", "stopped by signal after " + std::to_string(scheduler.runCollisions()) + " collisions");
-    writeAtomically(resultsPath, results.toXml());
-    if (vm.count("summary")) writeAtomically(vm["summary"].as<std::string>(), results.toJson());
+    // Results and summary together: if either cannot be written, neither replaces its old file.
+    std::vector<std::pair<std::string, std::string>> reports{{resultsPath, results.toXml()}};
+    if (vm.count("summary")) reports.emplace_back(vm["summary"].as<std::string>(), results.toJson());
+    writeAtomically(reports);
     if (!quiet) printResults(results, input, scheduler, resultsPath);
     if (!failure.empty()) {
         std::fprintf(stderr, "ricochet run: run failed: %s%s\n", failure.c_str(),

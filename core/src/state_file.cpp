@@ -4,15 +4,20 @@
 #include "ricochet/plugin_loader.hpp"
 #include "ricochet/registry.hpp"
 #include "ricochet/text_util.hpp"
+#include "ricochet/diagnostics.hpp"
 
 #include <boost/property_tree/xml_parser.hpp>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace ricochet {
@@ -79,9 +84,10 @@ const ptree& child(const ptree& parent, const std::string& name, const std::stri
 /// Reads whitespace-separated numbers from an element's text, in rows of `columns`.
 class RowReader {
 public:
-    RowReader(const std::string& text, std::vector<std::string> columns, std::string where)
-        : text_(text), columns_(std::move(columns)), where_(std::move(where)) {}
+    RowReader(const std::string& text, std::vector<std::string> columns, std::string where, std::string noun = "row")
+        : text_(text), columns_(std::move(columns)), where_(std::move(where)), noun_(std::move(noun)) {}
     bool next() {
+        // Rows are written one per line, but the parser collapses whitespace: a row is the next `columns` values.
         while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
         if (pos_ >= text_.size()) return false;
         fields_.clear();
@@ -90,8 +96,8 @@ public:
             std::size_t start = pos_;
             while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
             if (start == pos_)
-                throw InputError(where_ + ": row " + std::to_string(row_) + " ends after " + std::to_string(c) +
-                                 " of " + std::to_string(columns_.size()) + " columns");
+                throw InputError(where_ + ": " + noun_ + " " + std::to_string(row_) + " ends after " + std::to_string(c) +
+                                 " of " + std::to_string(columns_.size()) + " columns (" + join(columns_, " ") + ")");
             fields_.emplace_back(text_.data() + start, pos_ - start);
         }
         ++row_;
@@ -103,11 +109,11 @@ public:
 
 private:
     std::string context(std::size_t c) const {
-        return where_ + ": row " + std::to_string(row_ - 1) + ", column " + columns_[c];
+        return where_ + ": " + noun_ + " " + std::to_string(row_ - 1) + ", column " + columns_[c];
     }
     const std::string& text_;
     std::vector<std::string> columns_;
-    std::string where_;
+    std::string where_, noun_;
     std::size_t pos_ = 0, row_ = 0;
     std::vector<std::string_view> fields_;
 };
@@ -133,9 +139,13 @@ void loadParticles(System& system, const ptree& element, const std::string& wher
     checkColumns(element, kParticleColumns, where);
     long long count = parseInteger(attribute(element, "count", where), where + ": count");
     if (count < 1) throw InputError(where + ": count=" + std::to_string(count) + ": a state needs at least one particle");
+    if (count > (long long)UINT32_MAX)
+        throw InputError(where + ": count=" + std::to_string(count) + ": more particles than ids (2^32)");
     std::string text = element.get_value<std::string>();
-    RowReader rows(text, kParticleColumns, where);
-    system.particles.reserve(std::size_t(count));
+    RowReader rows(text, kParticleColumns, where, "particle");
+    // Reserve no more than the text can hold (a row is at least 20 characters): a corrupt count must not
+    // allocate memory the rows never fill.
+    system.particles.reserve(std::size_t(std::min<long long>(count, (long long)(text.size() / 20) + 1)));
     while (rows.next()) {
         long long id = rows.integer(0);
         if (id != (long long)rows.row())
@@ -150,6 +160,11 @@ void loadParticles(System& system, const ptree& element, const std::string& wher
         p.r = Vec3(rows.real(2), rows.real(3), rows.real(4));
         p.v = Vec3(rows.real(5), rows.real(6), rows.real(7));
         p.t = rows.real(8);
+        // A speed whose kinetic energy overflows would give infinite temperatures and collision times of 0.
+        const double m = system.species[p.species].mass;
+        if (!std::isfinite(m * p.v.squaredNorm()) || !std::isfinite(m * p.v.squaredNorm() * double(count)))
+            throw InputError(where + ": particle " + std::to_string(id) + ": velocity (" + formatDouble(p.v.x()) + ", " +
+                             formatDouble(p.v.y()) + ", " + formatDouble(p.v.z()) + ") is too large (its kinetic energy overflows)");
         long long c = rows.integer(9);
         if (c < 0 || c > UINT32_MAX) throw InputError(where + ": particle " + std::to_string(id) + ": bad count");
         p.count = std::uint32_t(c);
@@ -192,33 +207,122 @@ std::string readMaybeCompressed(const std::string& path) {
     std::ostringstream buffer;
     buffer << in.rdbuf();
     std::string bytes = buffer.str();
+    if (in.bad()) throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
+    if (bytes.empty()) throw InputError(path + ": the file is empty");
     if (bytes.size() >= 2 && (unsigned char)bytes[0] == 0x1f && (unsigned char)bytes[1] == 0x8b) return gunzip(bytes, path);
     if (endsWith(path, ".gz")) throw InputError(path + ": not a gzip file (name ends in .gz but the data is not compressed)");
     return bytes;
 }
 
-void writeAtomically(const std::string& path, const std::string& bytes) {
-    std::string data = endsWith(path, ".gz") ? gzip(bytes) : bytes;
-    std::string temporary = path + ".tmp." + std::to_string(::getpid());
-    FILE* f = std::fopen(temporary.c_str(), "wb");
-    if (!f) throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
-    bool ok = std::fwrite(data.data(), 1, data.size(), f) == data.size();
-    ok = (std::fflush(f) == 0) && ok;
-    ok = (::fsync(fileno(f)) == 0 || errno == EINVAL) && ok;
-    int savedErrno = errno;
-    ok = (std::fclose(f) == 0) && ok;
-    if (!ok) {
-        std::remove(temporary.c_str());
-        throw InputError(path + ": write failed (" + std::strerror(savedErrno ? savedErrno : errno) + "); the previous file is untouched");
+namespace {
+
+bool isDirectory(const std::string& path) {
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+/// An existing target that is not a regular file (a device such as /dev/stdout or /dev/full, a pipe) is
+/// written in place: renaming a temporary over it would replace the device with a file.
+bool isSpecialFile(const std::string& path) {
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+}
+
+std::string folderOf(const std::string& path) {
+    const auto slash = path.rfind('/');
+    if (slash == std::string::npos) return ".";
+    return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+/// Writes and flushes `data` to `file`; on failure returns the errno, having removed `file` if `remove`.
+int writeFile(const std::string& file, const std::string& data, bool remove) {
+    FILE* f = std::fopen(file.c_str(), "wb");
+    if (!f) return errno ? errno : EIO;
+    int error = 0;
+    if (std::fwrite(data.data(), 1, data.size(), f) != data.size()) error = errno ? errno : EIO;
+    if (std::fflush(f) != 0 && !error) error = errno ? errno : EIO;
+    if (::fsync(fileno(f)) != 0 && errno != EINVAL && errno != EROFS && !error) error = errno;
+    if (std::fclose(f) != 0 && !error) error = errno ? errno : EIO;
+    if (error && remove) std::remove(file.c_str());
+    return error;
+}
+
+}  // namespace
+
+void checkWritable(const std::string& path) {
+    if (path.empty()) throw InputError("an output file name is empty");
+    if (isDirectory(path)) throw InputError(path + ": cannot write: it is a directory");
+    const std::string folder = folderOf(path);
+    if (!isDirectory(folder))
+        throw InputError(path + ": cannot write: the folder '" + folder + "' does not exist");
+    if (!isSpecialFile(path) && ::access(folder.c_str(), W_OK) != 0)
+        throw InputError(path + ": cannot write in the folder '" + folder + "' (" + std::strerror(errno) + ")");
+}
+
+void writeAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
+    // Phase 1: every file to a temporary next to its target (or in place, for devices and pipes). Any failure
+    // removes the temporaries written so far: no target has been touched yet.
+    std::vector<std::string> temporaries(files.size());
+    auto abandon = [&](std::size_t upTo) {
+        for (std::size_t k = 0; k < upTo; ++k)
+            if (!temporaries[k].empty()) std::remove(temporaries[k].c_str());
+    };
+    for (std::size_t k = 0; k < files.size(); ++k) {
+        const auto& [path, bytes] = files[k];
+        const std::string data = endsWith(path, ".gz") ? gzip(bytes) : bytes;
+        if (isDirectory(path)) {
+            abandon(k);
+            throw InputError(path + ": cannot write: it is a directory");
+        }
+        const bool inPlace = isSpecialFile(path);
+        if (!inPlace) temporaries[k] = path + ".tmp." + std::to_string(::getpid());
+        if (const int error = writeFile(inPlace ? path : temporaries[k], data, !inPlace)) {
+            temporaries[k].clear();
+            abandon(k);
+            std::string others = files.size() > 1 ? "; no output of this command was replaced" : "";
+            throw InputError(path + ": write failed (" + std::strerror(error) + "); the previous file is untouched" + others);
+        }
     }
-    if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-        int e = errno;
-        std::remove(temporary.c_str());
-        throw InputError(path + ": cannot replace (" + std::strerror(e) + ")");
+    // Phase 2: rename each temporary over its target (atomic per file).
+    for (std::size_t k = 0; k < files.size(); ++k) {
+        if (temporaries[k].empty()) continue;
+        if (std::rename(temporaries[k].c_str(), files[k].first.c_str()) != 0) {
+            const int e = errno;
+            for (std::size_t j = k; j < files.size(); ++j)
+                if (!temporaries[j].empty()) std::remove(temporaries[j].c_str());
+            throw InputError(files[k].first + ": cannot replace (" + std::strerror(e) + ")");
+        }
     }
 }
 
+void writeAtomically(const std::string& path, const std::string& bytes) { writeAtomically({{path, bytes}}); }
+
+namespace {
+
+/// How deep elements nest, approximately (a tag count that ignores comments and CDATA, so it can only
+/// overestimate). The XML parser recurses per level: a hostile file nested 10^5 deep would overflow its stack.
+std::size_t nestingDepth(const std::string& text) {
+    std::size_t depth = 0, deepest = 0;
+    for (std::size_t k = 0; k + 1 < text.size(); ++k) {
+        if (text[k] != '<') continue;
+        const char next = text[k + 1];
+        if (next == '/') { if (depth > 0) --depth; continue; }
+        if (next == '?' || next == '!') continue;
+        const std::size_t end = text.find('>', k);
+        if (end == std::string::npos) break;
+        if (text[end - 1] != '/') deepest = std::max(deepest, ++depth);
+        k = end;
+    }
+    return deepest;
+}
+
+}  // namespace
+
 ptree parseXml(const std::string& text, const std::string& path) {
+    constexpr std::size_t kMaxDepth = 64;  // a state file nests 4 deep
+    if (const std::size_t depth = nestingDepth(text); depth > kMaxDepth)
+        throw InputError(path + ": elements nested " + std::to_string(depth) + " deep (a state file nests a few levels; at most " +
+                         std::to_string(kMaxDepth) + " are read)");
     ptree tree;
     std::istringstream in(text);
     try {
@@ -245,7 +349,50 @@ void addPluginFromTree(System& system, const std::string& kind, const ptree& ele
     else throw InputError(where + ": unknown plugin kind '" + kind + "'");
 }
 
-std::unique_ptr<System> stateFromTree(const ptree& tree, const std::string& path) {
+namespace {
+
+/// What a run cannot start from: particles outside the box, particle times the clock has not reached or has
+/// long passed, overlapping spheres. Only for states whose particles move (not DSMC velocity samples).
+void checkLoadedPhysics(const System& sys, const std::string& at) {
+    if (!sys.dynamics->streams()) return;
+    const Vec3& L = sys.boundary->length();
+    for (std::size_t i = 0; i < sys.size(); ++i) {
+        const Particle& p = sys.particles[i];
+        const std::string particle = at + "<Particles>: particle " + std::to_string(i);
+        for (int a = 0; a < 3; ++a) {
+            const double slack = 1e-9 * L[a];
+            if (p.r[a] < -slack || p.r[a] > L[a] + slack)
+                throw InputError(particle + " is outside the box (" + "xyz"[a] + " = " + formatDouble(p.r[a]) +
+                                 ", box length " + formatDouble(L[a]) + ")");
+        }
+        // Particles are stored at their own time t <= now, and none flies further than a box length unseen.
+        if (p.t > sys.now + 1e-9 * (1 + std::fabs(sys.now)))
+            throw InputError(particle + ": time t = " + formatDouble(p.t) + " is later than the clock (now = " +
+                             formatDouble(sys.now) + ")");
+        const Vec3 travel = p.v * (sys.now - p.t);
+        for (int a = 0; a < 3; ++a)
+            if (!(std::fabs(travel[a]) <= L[a]))
+                throw InputError(particle + ": time t = " + formatDouble(p.t) + " is too far behind the clock (now = " +
+                                 formatDouble(sys.now) + "): it would have crossed the box unseen");
+    }
+    if (sys.interaction->range() > 0) {
+        // Generous next to `ricochet check` (1e-9): round-off at contact is ~1e-15; a real overlap is not.
+        constexpr double kTolerance = 1e-6;
+        const auto overlaps = findOverlaps(sys, kTolerance, 1);
+        if (!overlaps.empty()) {
+            const Overlap& o = overlaps.front();
+            throw InputError(at + "<Particles>: particles " + std::to_string(o.i) + " and " + std::to_string(o.j) +
+                             " overlap by " + formatDouble(o.depth) + " (contact distance " +
+                             formatDouble(0.5 * (sys.diameter(o.i) + sys.diameter(o.j))) + ")");
+        }
+    }
+}
+
+}  // namespace
+
+void verifyPhysics(const System& system, const std::string& path) { checkLoadedPhysics(system, path + ": "); }
+
+std::unique_ptr<System> stateFromTree(const ptree& tree, const std::string& path, LoadChecks checks) {
     auto system = std::make_unique<System>();
     System& sys = *system;
     auto rootOpt = tree.get_child_optional("Ricochet");
@@ -261,11 +408,22 @@ std::unique_ptr<System> stateFromTree(const ptree& tree, const std::string& path
     const std::string clockAt = at + "<Clock>";
     sys.timeOrigin = parseDouble(attribute(clock, "time_origin", clockAt), clockAt + ": time_origin");
     sys.now = parseDouble(attribute(clock, "now", clockAt), clockAt + ": now");
-    sys.collisions = std::uint64_t(parseInteger(attribute(clock, "collisions", clockAt), clockAt + ": collisions"));
-    sys.events = std::uint64_t(parseInteger(attribute(clock, "events", clockAt), clockAt + ": events"));
+    for (const char* name : {"collisions", "events"}) {
+        const std::string text = attribute(clock, name, clockAt);
+        const long long n = parseInteger(text, clockAt + ": " + name);
+        if (n < 0) throw InputError(clockAt + ": " + name + "=" + text + " is negative (a count)");
+        (std::string(name) == "collisions" ? sys.collisions : sys.events) = std::uint64_t(n);
+    }
 
     const ptree& random = child(root, "Random", at + "<Ricochet>");
-    sys.seed = std::uint64_t(parseInteger(attribute(random, "seed", at + "<Random>"), at + "<Random>: seed"));
+    {  // any 64-bit unsigned seed (edit --seed takes them all)
+        const std::string text = attribute(random, "seed", at + "<Random>");
+        std::uint64_t seed = 0;
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
+        if (error != std::errc() || end != text.data() + text.size())
+            throw InputError(at + "<Random>: seed='" + text + "' is not an integer in [0, 2^64)");
+        sys.seed = seed;
+    }
     std::string rngState = random.get_value<std::string>();
     if (rngState.empty()) sys.reseed(sys.seed);
     else {
@@ -305,26 +463,16 @@ std::unique_ptr<System> stateFromTree(const ptree& tree, const std::string& path
         for (const auto& [name, e] : *list)
             if (name != "<xmlattr>") addPluginFromTree(sys, "Output", e, at + "<Outputs>");
 
-    for (std::size_t i = 0; i < sys.size(); ++i) {
-        const Particle& p = sys.particles[i];
-        const Vec3& L = sys.boundary->length();
-        for (int a = 0; a < 3; ++a) {
-            double slack = 1e-9 * L[a];
-            if (p.r[a] < -slack || p.r[a] > L[a] + slack)
-                throw InputError(at + "<Particles>: particle " + std::to_string(i) + " is outside the box (" +
-                                 "xyz"[a] + " = " + formatDouble(p.r[a]) + ", box length " + formatDouble(L[a]) + ")");
-        }
-    }
-
     if (auto events = root.get_child_optional("Events")) {
         loadEvents(sys, *events, at + "<Events>");
         sys.neighbourhood->loadParticleState(neighbourhood, at + "<Neighbourhood>");
     }
+    if (checks == LoadChecks::Physics) checkLoadedPhysics(sys, at);
     return system;
 }
 
-std::unique_ptr<System> loadState(const std::string& path) {
-    return stateFromTree(parseXml(readMaybeCompressed(path), path), path);
+std::unique_ptr<System> loadState(const std::string& path, LoadChecks checks) {
+    return stateFromTree(parseXml(readMaybeCompressed(path), path), path, checks);
 }
 
 namespace {

@@ -242,10 +242,10 @@ BOOST_AUTO_TEST_CASE(particle_outside_the_box_is_refused) {
             expectTreeRefused(dir, "outside" + std::to_string(k++) + ".xml", tree, {"particle 5", "outside"});
         }
     }
-    // On the faces is inside.
+    // On the faces is inside (particle 0 sits a quarter cell from x = 0: moved there it overlaps no one).
     ptree tree = original;
     auto rows = rowsOf(tree, "Ricochet.Particles");
-    rows[5][2] = "0";
+    rows[0][2] = "0";
     rows[6][3] = formatDouble(L);
     setRows(tree, "Ricochet.Particles", rows);
     test::writeFile(dir / "faces.xml", formatXml(tree));
@@ -336,7 +336,7 @@ BOOST_AUTO_TEST_CASE(other_broken_content_is_refused) {
             setRows(t, "Ricochet.Particles", rows);
         });
     };
-    expectTreeRefused(dir, "nan.xml", editParticle(3, 5, "nan"), {"row 3", "vx"});
+    expectTreeRefused(dir, "nan.xml", editParticle(3, 5, "nan"), {"particle 3", "vx"});
     expectTreeRefused(dir, "inf.xml", editParticle(3, 6, "inf"), {"vy"});
     expectTreeRefused(dir, "word.xml", editParticle(3, 4, "zero"), {"z", "zero"});
     expectTreeRefused(dir, "short.xml", edited([&](ptree& t) {

@@ -4,6 +4,8 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace ricochet {
 
@@ -12,12 +14,26 @@ std::string readMaybeCompressed(const std::string& path);
 /// Writes `bytes` to `path` through a temporary file in the same folder, flushed and renamed over the
 /// target, so an existing good file is never left torn. gzip-compresses if `path` ends in ".gz".
 void writeAtomically(const std::string& path, const std::string& bytes);
+/// Several files as one: all are written to temporaries first, and only if every one succeeded are they
+/// renamed over their targets; a failed write leaves every target as it was. An existing target that is not
+/// a regular file (a device such as /dev/stdout, a pipe) is written in place, never replaced.
+void writeAtomically(const std::vector<std::pair<std::string, std::string>>& files);
+/// Fails (InputError naming the file) if `path` cannot be an output: its folder is missing or not writable,
+/// or it is a directory. Commands call it before the work, so a long run never ends unable to save.
+void checkWritable(const std::string& path);
 
 ptree parseXml(const std::string& text, const std::string& path);
 std::string formatXml(const ptree& tree);
 
-std::unique_ptr<System> loadState(const std::string& path);
-std::unique_ptr<System> stateFromTree(const ptree& tree, const std::string& path);
+/// What a load verifies beyond the structure (every element, attribute, value and row): Physics also refuses
+/// what a run cannot start from (particles outside the box or overlapping, particle times not at the clock).
+/// `ricochet check` loads with Structure and then lists every physical problem itself.
+enum class LoadChecks { Structure, Physics };
+
+std::unique_ptr<System> loadState(const std::string& path, LoadChecks checks = LoadChecks::Physics);
+/// The Physics checks of a load on a loaded state: throws InputError (naming `path`) at the first problem.
+void verifyPhysics(const System& system, const std::string& path);
+std::unique_ptr<System> stateFromTree(const ptree& tree, const std::string& path, LoadChecks checks = LoadChecks::Physics);
 ptree stateToTree(const System& system);
 void saveState(const System& system, const std::string& path);
 

@@ -1,0 +1,140 @@
+#!/usr/bin/env bash
+# Bad input never costs data: every file of the corpus tests/bad_input/ (see cases.tsv there) makes `run`,
+# `info`, `check` and `edit` fail with a non-zero status below 128 (no crash, no hang) and one line that
+# names the file and what is wrong, and leaves every existing file untouched (checksums before and after).
+# Then outputs that cannot be written: a folder that does not exist, a directory, a full disk (/dev/full;
+# a 64 KiB tmpfs where an unprivileged mount namespace allows it).
+# Usage: bad_input.sh <ricochet binary> <source dir>
+set -euo pipefail
+R=$1
+SRC=$2
+C=$SRC/tests/bad_input
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+cd "$T"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+checksums() { find . -type f ! -name 'err.txt' ! -name 'out.txt' ! -name 'sums.*' -print0 | sort -z | xargs -0 sha256sum; }
+no_temporaries() { ! find . -name '*.tmp.*' | grep -q . || fail "temporary files left behind: $(find . -name '*.tmp.*')"; }
+
+# The committed corpus is what its generator writes.
+python3 "$C/make_corpus.py" --check
+
+# Existing outputs a failing command must not touch.
+"$R" init --cells 3,3,3 --density 0.5 --seed 5 -o out.xml.gz >/dev/null
+"$R" run out.xml.gz --collisions 500 -o out.xml.gz --results out.results.xml --summary out.json -q
+mkdir in
+checked=0
+while IFS=$'\t' read -r name rest; do
+    [[ -z "$name" || "$name" == \#* ]] && continue
+    IFS=$'\t' read -r -a expect <<<"$rest"
+    commands="run,info,check,edit"
+    if [[ ${#expect[@]} -gt 0 && "${expect[-1]}" == @* ]]; then
+        commands=${expect[-1]#@}
+        unset 'expect[-1]'
+    fi
+    cp "$C/$name" "in/$name"
+    file="in/$name"
+    checksums >sums.before
+    for cmd in run info check edit; do
+        [[ ",$commands," == *",$cmd,"* ]] || continue
+        case $cmd in
+            run) args=(run "$file" --collisions 200 -o out.xml.gz --results out.results.xml --summary out.json -q) ;;
+            info) args=(info "$file") ;;
+            check) args=(check "$file") ;;
+            edit) args=(edit "$file" -o out.xml.gz --set Interaction.alpha=0.5) ;;
+        esac
+        rc=0
+        timeout 120 "$R" "${args[@]}" >out.txt 2>err.txt || rc=$?
+        [ "$rc" -ne 124 ] || fail "$cmd $name: hangs (killed after 120 s)"
+        [ "$rc" -ge 1 ] && [ "$rc" -le 3 ] || { cat err.txt >&2; fail "$cmd $name: exit status $rc, expected 1, 2 or 3"; }
+        # check reports on stdout (one line per file unless it lists physics problems); the rest on stderr.
+        if [ "$cmd" = check ]; then message=$(grep -F "$file" out.txt | head -1); report=out.txt; else message=$(cat err.txt); report=err.txt; fi
+        if [ "$cmd" != check ] || [[ "$message" == *"invalid:"* ]]; then
+            [ "$(wc -l <"$report")" -eq 1 ] || { cat "$report" >&2; fail "$cmd $name: the error is not one line"; }
+        fi
+        [[ "$message" == *"$file"* ]] || fail "$cmd $name: the message does not name the file: $message"
+        for e in "${expect[@]}"; do
+            [[ "$message" == *"$e"* ]] || fail "$cmd $name: the message lacks '$e': $message"
+        done
+        checksums >sums.after
+        cmp -s sums.before sums.after || { diff sums.before sums.after >&2; fail "$cmd $name: an existing file changed"; }
+        no_temporaries
+        checked=$((checked + 1))
+    done
+done <"$C/cases.tsv"
+[ "$checked" -gt 150 ] || fail "only $checked command/file pairs checked: is cases.tsv complete?"
+# The unknown type's message lists every known one.
+grep -q "CollisionAngles, CollisionTimes, EnergyLoss, Shear, Thermo" <("$R" info "$C/unknown_output.xml" 2>&1 || true) ||
+    fail "unknown output type: the known types are not listed"
+
+# --- Outputs that cannot be written. -----------------------------------------------------------------------
+# expect_write_failure WHAT NAMED -- command...: non-zero status below 128, one line naming NAMED, no file
+# changed, no temporaries.
+expect_write_failure() {
+    local what=$1 named=$2
+    shift 3
+    checksums >sums.before
+    local rc=0
+    timeout 120 "$@" >out.txt 2>err.txt || rc=$?
+    [ "$rc" -ge 1 ] && [ "$rc" -le 3 ] || { cat err.txt >&2; fail "$what: exit status $rc, expected 1, 2 or 3"; }
+    [ "$(wc -l <err.txt)" -eq 1 ] || { cat err.txt >&2; fail "$what: the error is not one line"; }
+    grep -qF -- "$named" err.txt || fail "$what: the message does not name $named: $(cat err.txt)"
+    checksums >sums.after
+    cmp -s sums.before sums.after || { diff sums.before sums.after >&2; fail "$what: an existing file changed"; }
+    no_temporaries
+}
+cp out.xml.gz good.xml.gz
+"$R" run good.xml.gz --collisions 100 -q  # good.results.xml exists from here on
+for opt in -o --results --summary; do
+    expect_write_failure "run $opt in a missing folder" "nodir/x" -- "$R" run good.xml.gz --collisions 100 $opt nodir/x -q
+    grep -q "does not exist" err.txt || fail "run $opt nodir/x: the cause is not given: $(cat err.txt)"
+done
+mkdir adir
+expect_write_failure "run -o a directory" "adir" -- "$R" run good.xml.gz --collisions 100 -o adir -q
+expect_write_failure "edit -o in a missing folder" "nodir/e.xml.gz" -- "$R" edit good.xml.gz -o nodir/e.xml.gz --set Interaction.alpha=0.5
+expect_write_failure "init -o in a missing folder" "nodir/i.xml.gz" -- "$R" init --cells 3,3,3 -o nodir/i.xml.gz
+[ ! -e nodir ] || fail "a failed command created the missing folder"
+
+# A full disk: /dev/full takes the data and fails on flush with ENOSPC. It is written in place (renaming a
+# temporary over a device would replace it with a file).
+if [ -c /dev/full ]; then
+    expect_write_failure "run --summary /dev/full" "/dev/full" -- "$R" run good.xml.gz --collisions 100 --summary /dev/full -q
+    grep -q "No space left on device" err.txt || fail "--summary /dev/full: the cause is not given: $(cat err.txt)"
+    # Results and summary are written together: good.results.xml (checked above) kept its old content.
+    expect_write_failure "run -o /dev/full" "/dev/full" -- "$R" run good.xml.gz --collisions 100 -o /dev/full -q
+    expect_write_failure "run --results /dev/full" "/dev/full" -- "$R" run good.xml.gz --collisions 100 --results /dev/full -q
+    expect_write_failure "edit -o /dev/full" "/dev/full" -- "$R" edit good.xml.gz -o /dev/full --set Interaction.alpha=0.5
+    expect_write_failure "init -o /dev/full" "/dev/full" -- "$R" init --cells 3,3,3 -o /dev/full
+    [ -c /dev/full ] || fail "/dev/full is no longer a device"
+    # A device is written in place: the summary on stdout works.
+    "$R" run good.xml.gz --collisions 100 --results r.xml --summary /dev/stdout -q | python3 -c 'import json,sys; json.load(sys.stdin)' ||
+        fail "--summary /dev/stdout is not JSON"
+else
+    echo "bad_input: no /dev/full here; full-disk checks by /dev/full skipped"
+fi
+
+# A really full file system, where an unprivileged mount namespace may mount a 64 KiB tmpfs.
+if command -v unshare >/dev/null && unshare -rm true 2>/dev/null; then
+    mkdir tiny
+    cp good.xml.gz tiny/state.xml.gz
+    big=$("$R" init --cells 12,12,12 --seed 2 -o big.xml.gz >/dev/null && echo big.xml.gz)
+    checksums >sums.before
+    rc=0
+    unshare -rm bash -c '
+        set -e
+        cp tiny/state.xml.gz state.copy
+        mount -t tmpfs -o size=64k tmpfs tiny
+        cp state.copy tiny/state.xml.gz
+        sha256sum tiny/state.xml.gz >tiny.before
+        rc=0; "$1" run "$2" --collisions 100 -o tiny/state.xml.gz -q 2>err.txt || rc=$?
+        sha256sum -c --quiet tiny.before || { echo "the file on the full tmpfs changed" >err.txt; exit 99; }
+        ls -a tiny | grep -q "\.tmp\." && { echo "temporaries left on the full tmpfs" >err.txt; exit 99; }
+        exit $rc' _ "$R" "$big" || rc=$?
+    [ "$rc" -ne 99 ] || fail "full tmpfs: $(cat err.txt)"
+    [ "$rc" -ge 1 ] && [ "$rc" -le 3 ] || { cat err.txt >&2; fail "full tmpfs: exit status $rc"; }
+    [ "$(wc -l <err.txt)" -eq 1 ] && grep -q "tiny/state.xml.gz" err.txt || fail "full tmpfs: $(cat err.txt)"
+    rm -f state.copy tiny.before big.results.xml
+else
+    echo "bad_input: no unprivileged mount namespace; full-tmpfs check skipped (the /dev/full checks stand in)"
+fi
+echo "bad_input: all checks passed ($checked command/file pairs)"
