@@ -13,7 +13,7 @@
 # e.g. build the base with: git archive <commit> | tar -x -C /tmp/base && cmake -S /tmp/base -B /tmp/base/build
 #      -DCMAKE_BUILD_TYPE=Release && cmake --build /tmp/base/build --target ricochet_bench ricochet
 set -euo pipefail
-new="$1"; base="$2"; rounds="${3:-3}"
+new="$1"; base="$2"; rounds="${3:-3}"; m="${INELASTIC_COLLISIONS:-1000000}"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 cpu() { /usr/bin/time -f "%U %S" -o "$work/t" "$@" > /dev/null 2>&1; awk '{print $1 + $2}' "$work/t"; }
 rate() { "$1" --cells 20 --phi 0.45 --equilibrate 5 --collisions 10 --per-particle --repeat 1 "${@:2}" |
@@ -24,7 +24,7 @@ for k in $(seq "$rounds"); do
   echo "round $k: base $(rate "$base/bench/ricochet_bench" --no-output)  new $(rate "$new/bench/ricochet_bench" --no-output)  new+Thermo $(rate "$new/bench/ricochet_bench")"
 done
 
-echo "## 3. inelastic alpha = 0.9, periodic N = 32000 from the same melted start, 10^6 collisions: CPU seconds"
+echo "## 3. inelastic alpha = 0.9, periodic N = 32000 from the same melted start, $m collisions: CPU seconds"
 R="$new/apps/ricochet"
 "$R" init --cells 20,20,20 --density 0.8594 --alpha 0.9 --seed 3 -o "$work/s.xml.gz" > /dev/null
 "$R" run "$work/s.xml.gz" --collisions 200000 -q -o "$work/m.xml.gz"
@@ -33,7 +33,7 @@ R="$new/apps/ricochet"
 # The base build reads the state without the new attributes.
 zcat "$work/off.xml.gz" | sed 's/ tc="0" collapse_collisions="0" collapse_window="1e-07"//' | gzip > "$work/base.xml.gz"
 for k in $(seq "$rounds"); do
-  echo "round $k: detection on $(cpu "$R" run "$work/m.xml.gz" --collisions 1000000 -q)  off $(cpu "$R" run "$work/off.xml.gz" --collisions 1000000 -q)  TC $(cpu "$R" run "$work/tc.xml.gz" --collisions 1000000 -q)  base $(cpu "$base/apps/ricochet" run "$work/base.xml.gz" --collisions 1000000 -q)"
+  echo "round $k: detection on $(cpu "$R" run "$work/m.xml.gz" --collisions "$m" -q)  off $(cpu "$R" run "$work/off.xml.gz" --collisions "$m" -q)  TC $(cpu "$R" run "$work/tc.xml.gz" --collisions "$m" -q)  base $(cpu "$base/apps/ricochet" run "$work/base.xml.gz" --collisions "$m" -q)"
 done
 
 echo "## 4. elastic: identical trajectories in both builds"
