@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <future>
 #include <sstream>
 #include <thread>
 
@@ -109,7 +110,11 @@ void workOnRemoteRank(const TaskContext& context, const std::vector<Task>& tasks
         MPI_Irecv(&task, 1, MPI_INT, 0, kAssign, MPI_COMM_WORLD, &request);
         waitFor(request);
         if (task == kNoMoreTasks) return;
-        sendReport(task, runTask(context, tasks[std::size_t(task)]));
+        // The task runs beside this loop so that a SIGTERM from the launcher reaches its child run too.
+        auto running = std::async(std::launch::async, [&] { return runTask(context, tasks[std::size_t(task)]); });
+        while (running.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready)
+            if (stopRequested()) stopChildren();
+        sendReport(task, running.get());
     }
 }
 
