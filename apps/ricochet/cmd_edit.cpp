@@ -174,6 +174,15 @@ void scaleDensity(System& sys, double density) {
 
 }  // namespace
 
+/// Whether --reset-statistics is the only edit asked for.
+bool onlyResetsStatistics(const po::variables_map& vm) {
+    if (!vm.count("reset-statistics")) return false;
+    for (const char* edit : {"set", "add-plugin", "remove-plugin", "rescale-temperature", "zero-momentum", "density", "seed",
+                             "reset-time"})
+        if (vm.count(edit)) return false;
+    return true;
+}
+
 int edit(const std::vector<std::string>& args) {
     po::options_description options("options");
     options.add_options()
@@ -190,7 +199,8 @@ int edit(const std::vector<std::string>& args) {
         ("zero-momentum", "remove the mean peculiar velocity")
         ("density", po::value<double>(), "scale box and positions to this number density (refused if it would overlap)")
         ("seed", po::value<std::uint64_t>(), "reseed the random generator")
-        ("reset-statistics", "start averages afresh (statistics are per run, so this only records the intent)")
+        ("reset-statistics", "start every output's averages afresh; statistics are per run and no output keeps "
+                             "averages in the state, so alone it writes the state exactly as it was, pending events included")
         ("reset-time", "set the simulated time to 0 (and the collision count)");
     po::positional_options_description positional;
     positional.add("input", 1);
@@ -201,8 +211,15 @@ int edit(const std::vector<std::string>& args) {
         return vm.count(name) ? vm[name].as<std::vector<std::string>>() : std::vector<std::string>{};
     };
 
+    checkWritable(output);  // before any work: a missing folder is named at once
     ptree tree = parseXml(readMaybeCompressed(input), input);
     const auto before = stateFromTree(tree, input);
+    if (onlyResetsStatistics(vm)) {
+        saveState(*before, output);
+        std::printf("statistics reset (averages are per run and start afresh with the next run); wrote %s unchanged\n",
+                    output.c_str());
+        return kOk;
+    }
     ptree& root = tree.get_child("Ricochet");
     try {
         for (const auto& s : strings("set")) applySet(root, s);
