@@ -10,6 +10,8 @@
 #      particles (positions, velocities, times, counters, byte for byte in the state file).
 #
 #   bench/extremes_model_cost.sh NEW_BUILD_DIR BASE_BUILD_DIR [ROUNDS]
+# (env: INELASTIC_COLLISIONS, default 10^6; NEW_RICOCHET, another ricochet program than NEW_BUILD_DIR's;
+#  SKIP_BENCH=1 skips parts 1-2)
 # e.g. build the base with: git archive <commit> | tar -x -C /tmp/base && cmake -S /tmp/base -B /tmp/base/build
 #      -DCMAKE_BUILD_TYPE=Release && cmake --build /tmp/base/build --target ricochet_bench ricochet
 set -euo pipefail
@@ -20,12 +22,12 @@ rate() { "$1" --cells 20 --phi 0.45 --equilibrate 5 --collisions 10 --per-partic
          awk '/^run / {for (i = 1; i <= NF; i++) if ($i == "Mcoll/s") {print $(i-1); exit}}'; }
 
 echo "## 1-2. elastic periodic N = 32000: Mcoll per CPU second (ricochet_bench), $rounds interleaved rounds"
-for k in $(seq "$rounds"); do
+[ -n "${SKIP_BENCH:-}" ] || for k in $(seq "$rounds"); do
   echo "round $k: base $(rate "$base/bench/ricochet_bench" --no-output)  new $(rate "$new/bench/ricochet_bench" --no-output)  new+Thermo $(rate "$new/bench/ricochet_bench")"
 done
 
 echo "## 3. inelastic alpha = 0.9, periodic N = 32000 from the same melted start, $m collisions: CPU seconds"
-R="$new/apps/ricochet"
+R="${NEW_RICOCHET:-$new/apps/ricochet}"
 "$R" init --cells 20,20,20 --density 0.8594 --alpha 0.9 --seed 3 -o "$work/s.xml.gz" > /dev/null
 "$R" run "$work/s.xml.gz" --collisions 200000 -q -o "$work/m.xml.gz"
 "$R" edit "$work/m.xml.gz" -o "$work/off.xml.gz" --set Interaction.collapse_collisions=0 > /dev/null
