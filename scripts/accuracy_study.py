@@ -108,6 +108,7 @@ class Runner:
         data["cpu_total"] = cpu_init + cpu_eq + cpu
         data["wall"] = time.time() - t0
         data["production"] = production
+        data["eq_key"] = key
         with open(path, "w") as f:
             json.dump(data, f)
         edited = os.path.join(self.work, tag + ".edited.xml.gz")
@@ -121,7 +122,20 @@ def value(summary, key):
     """(value, error) of an observable from a --summary JSON (flat: key, key_err)."""
     v = summary.get(key)
     e = summary.get(key + "_err")
+    if v is None and key == "viscosity_stress" and summary.get("pressure_tensor"):
+        # Not steady by the Shear output's drift test, which then withholds the viscosity: -P_xy over the run.
+        v = -summary["pressure_tensor"][0][1]
+        errs = summary.get("pressure_tensor_err")
+        e = errs[0][1] if errs else None
     return (float(v) if v is not None else float("nan")), (float(e) if e is not None else float("nan"))
+
+
+def dagger(summary):
+    return "" if summary.get("steady_state", 1) == 1 else " †"
+
+
+NOT_STEADY = ("† not steady by the `Shear` output's temperature-drift test (the run starts too close to the "
+              "FCC start, or the box clusters); η* shown is −P_xy/γ̇ over the whole run.")
 
 
 def rel(x, ref):
@@ -241,8 +255,7 @@ def main():
     w("```\n/usr/bin/python3 scripts/accuracy_study.py --ricochet /tmp/acc-bin/ricochet --work /tmp/acc-work\n```\n")
     w(f"run with one stable copy of the binary, one run at a time, on the shared 2-core machine "
       f"(other engineers' builds and tests ran beside it). **Budget:** this study spent "
-      f"{r.spent_total_placeholder if hasattr(r, 'spent_total_placeholder') else '@CPU@'} CPU seconds of one core "
-      f"(planned: ≤ 40 min). CPU time is the user + system time of the `ricochet` processes of a run "
+      f"@CPU@ of CPU time of one core (planned: ≤ 40 min). CPU time is the user + system time of the `ricochet` processes of a run "
       f"(equilibration excluded unless stated); wall time was up to several times larger under load.\n")
     w("**Sizes used.** Run lengths 10⁵, 10⁶, 10⁷ collisions (10⁸ would take ~7 CPU-minutes per run "
       "at N = 7200 and did not fit the budget); N = 256 (FCC 4³, cube), 1372 (7³, cube), 7200 (72×5×5, the "
@@ -253,6 +266,30 @@ def main():
       "10⁷ collisions). T*, the v2 ratios and γ̇ t_mft have no published values in `/work/shared/reference`; "
       "their reference is the independent MD run of `doc/validation.md` (N = 7200, 2·10⁶ collisions, seed 7), "
       "whose own error (0.1–0.3 %) is the floor of what can be resolved here.\n")
+
+    w("## What the numbers say (observations from the runs recorded below)\n")
+    w("* **MD, statistics.** At fixed N the error of η* falls like (CPU time)^-1/2 until it meets the finite-size "
+      "bias: three seeds of 10⁵ collisions scatter by 0.4–2 %, of 10⁶ by 0.3–1 %. The block-average error of a "
+      "single run underestimates the seed-to-seed scatter by up to ~2× at 10⁶ collisions (correlated blocks).")
+    w("* **MD, finite size.** In the reference box shape the bias follows N⁻¹: η* −1.1 % and T* −1.9 % at "
+      "N = 256, −0.3 % and −0.2 % at 1372 (≈ the N⁻¹ extrapolation of 256), below the statistics from 7200 on. "
+      "It **breaks in cubic boxes**: at nσ³ = 0.7 the 20³ cube (N = 32 000) keeps η* right (−0.03 % at 10⁷ "
+      "collisions) but drifts away in T* (+2.8 %) and in the anisotropy (⟨V_y²⟩/⟨V_x²⟩ −6 %), more the longer "
+      "the run (−1.3, −2.4, −6.2 % at 10⁵, 10⁶, 10⁷) — the slow growth of a shear-induced inhomogeneity, which "
+      "the long 14.4:1:1 box suppresses. At nσ³ = 0.4, α = 0.4 cubes are off already from N = 1372 "
+      "(T* +38 %, η* +5 %), non-monotonically in N, and the 12³ cube fails the steady-state test, while the "
+      "14.4:1:1 box of 7200 is within 0.5 % of the reference: use the elongated box for low density.")
+    w("* **DSMC** is exact for the Enskog equation, not for hard spheres: at nσ³ = 0.7, α = 0.7 it is +6.4 % in η* "
+      "and +5 % in the ratios and t_mft whatever the sample count (256–32 000), the run length (10⁵–10⁷) or the "
+      "step (max_candidates 5–5000, i.e. Δt up to 10³× the default: no step-size error is visible at this "
+      "accuracy). Its temperature is right (±0.1 %). It is the cheapest way to 10 %, and it needs no structural "
+      "equilibration; at nσ³ = 0.4, α = 0.4 its η* is −5 % (T* −19 %).")
+    w("* **Outputs.** The distributions that bin one number per collision (VelocityDistribution, CollisionAngles, "
+      "EnergyLoss) cost nothing measurable; CollisionTimes +13 %; Trajectory (all particles every ~9 collisions "
+      "per particle) +46 %; all five +62 % (section D).")
+    w("* **TC model** (section E, and [extremes.md](extremes.md)): t_c ≤ 3·10⁻⁴ t_mft leaves η* within its "
+      "error (+0.3 ± 0.6 %); 3·10⁻³ t_mft gives +1 %, 0.025 t_mft +11 %, 0.07 t_mft +33 %. Choose t_c ~10⁻⁴ "
+      "of the mean free time or less.\n")
 
     if mdA:
         w("## A. MD at nσ³ = 0.7, α = 0.7: error against CPU time\n")
@@ -275,9 +312,11 @@ def main():
                     else:
                         cells_txt.append(f"{mean:+.2f}")
                 eta = sum(row[0][0] for row in rows) / len(rows)
+                block = rows[0][0][3]
                 w(f"| {n} | {cells} ({shape}) | {length:.0e} | {cpu:.1f} | {eta:.4f} | " + " | ".join(cells_txt) +
-                  f" | {rows[0][0][3]:.2f} % |")
+                  (f" | {block:.2f} % |" if block == block else " | — (too few blocks) |"))
         w("")
+        w("![Error of η* and T* against CPU time](img/accuracy_error_vs_cpu.png)\n")
     if dsA:
         w("## C. DSMC of the Enskog equation at nσ³ = 0.7, α = 0.7\n")
         w("`ricochet init --dsmc --samples K`, default step (`max_candidates` = 5, Δt ≈ 5·10⁻⁴ t_mft at K = 1372). "
@@ -312,9 +351,12 @@ def main():
             for (family, n), s in sorted(runs.items(), key=lambda kv: (kv[0][0], kv[0][1])):
                 ev = errors_row(s, point)
                 steady = value(s, "steady_state")[0]
-                w(f"| {family} | {n} | {1 / n:.2e} | {ev[0][0]:.4f} ({ev[0][3]:.2f}) | {ev[0][2]:+.2f} % | "
-                  f"{ev[1][0]:.4f} | {ev[4][0]:.4f} | {ev[4][2]:+.2f} % | {'yes' if steady == 1 else 'no'} |")
+                w(f"| {family} | {n} | {1 / n:.2e} | {ev[0][0]:.4f} ({fmt(ev[0][3], 2)}){dagger(s)} | {ev[0][2]:+.2f} % | "
+                  f"{ev[1][0]:.4f} | {ev[4][0]:.4f} | {ev[4][2]:+.2f} % | "
+                  f"{'yes' if steady == 1 else 'no (T drift ' + format(value(s, 'temperature_drift')[0], '+.2f') + ')'} |")
             w("")
+        w(NOT_STEADY + "\n")
+        w("![Mean free time against 1/N, cubic and 14.4:1:1 boxes](img/accuracy_finite_size.png)\n")
     if outCost:
         w("## D. What each optional output costs\n")
         w("N = 7200 at nσ³ = 0.7, α = 0.7 in steady shear, 10⁶ collisions, the default `Shear` output always "
@@ -342,9 +384,12 @@ def main():
             T, _ = value(s, "temperature")
             mft, _ = value(s, "mean_free_time")
             loss, _ = value(s, "energy_loss_per_collision")
-            w(f"| {tc:g} | {tc / mft if mft == mft else float('nan'):.2g} | {eta:.4f} ± {err:.4f} | {etad:.4f} | "
+            etad_txt = f"{etad:.4f}" if etad == etad else "—"
+            w(f"| {tc:g} | {tc / mft if mft == mft else float('nan'):.2g} | {eta:.4f} ± {err:.4f}{dagger(s)} | {etad_txt} | "
               f"{rel(eta, 0.643):+.2f} % | {T:.4f} | {loss:.4g} |")
         w("")
+        w(NOT_STEADY + " The t_c = 0 run (same start, same length) is the control; doc/validation.md has "
+          "η* = 0.6395 ± 0.003 at this point after a longer equilibration.\n")
 
     if mdA or dsA:
         w("## Recommendation: the cheapest run for a target accuracy of η*\n")
@@ -377,10 +422,30 @@ def main():
         w("")
 
     plots(args, mdA, dsA, fsP1, fsP2, P1, P2)
-    text = "\n".join(doc).replace("@CPU@", f"{r.spent:.0f} (this invocation; cached runs add nothing)")
+    text = "\n".join(doc).replace("@CPU@", f"{budget(args.work) / 60:.0f} minutes ({budget(args.work):.0f} s)")
     with open(args.output, "w") as f:
         f.write(text + "\n")
     sys.stderr.write(f"wrote {args.output}; {r.spent:.0f} CPU s in this invocation\n")
+
+
+def budget(work):
+    """CPU seconds of every run in the cache: production runs, plus each equilibration once."""
+    total, keys = 0.0, set()
+    for name in os.listdir(work):
+        if name.endswith(".json") and not name.endswith(".summary.json"):
+            with open(os.path.join(work, name)) as f:
+                d = json.load(f)
+            total += d.get("cpu", 0)
+            if "eq_key" in d:
+                keys.add(d["eq_key"])
+            else:
+                total += d.get("cpu_total", 0) - d.get("cpu", 0)
+    for k in keys:
+        path = os.path.join(work, k + ".cpu")
+        if os.path.exists(path):
+            with open(path) as f:
+                total += sum(map(float, f.read().split()))
+    return total
 
 
 def plots(args, mdA, dsA, fsP1, fsP2, P1, P2):
@@ -425,8 +490,7 @@ def plots(args, mdA, dsA, fsP1, fsP2, P1, P2):
                 items = sorted((n, s) for (f, n), s in runs.items() if f == family)
                 ax.errorbar([1 / n for n, _ in items], [value(s, "mean_free_time")[0] for _, s in items],
                             yerr=[value(s, "mean_free_time")[1] for _, s in items], fmt="o-", label=family)
-            ax.set_xscale("log")
-            ax.set_xlabel("1/N")
+            ax.set_xlabel("1/N (linear: the N⁻¹ regime is a straight line)")
             ax.set_ylabel("γ̇ t_mft")
             ax.set_title(title)
             ax.grid(True, alpha=0.3)
