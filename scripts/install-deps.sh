@@ -4,6 +4,7 @@
 set -euo pipefail
 packages=(build-essential cmake libboost-dev libboost-program-options-dev libboost-test-dev libeigen3-dev
           zlib1g-dev libxml2-utils python3-numpy python3-matplotlib libopenmpi-dev openmpi-bin)
+packages+=(clang libclang-rt-dev)  # libFuzzer and the sanitizers for tests/fuzz (ctest -L fuzz)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

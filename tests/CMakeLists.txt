@@ -44,3 +44,11 @@ foreach(suite restitution density tiny long_runs collapse_and_tc)
 endforeach()
 add_test(NAME extremes.collapse_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/extremes/collapse_cli.sh $<TARGET_FILE:ricochet>)
 set_tests_properties(extremes.collapse_cli PROPERTIES LABELS "extremes" TIMEOUT 120)
+# edit_continue compares steady states with statistical tolerances: a physics validation too.
+set_tests_properties(cli.edit_continue PROPERTIES LABELS "cli;validation")
+
+# Fuzzing the state loader (label `fuzz`, tests/fuzz/): a separate clang build (libFuzzer, ASan, UBSan) in the
+# build tree, then RICOCHET_FUZZ_SECONDS (default 60) of fuzzing; skipped without a clang that has libFuzzer.
+add_test(NAME fuzz.load_state COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh $<TARGET_FILE:ricochet>
+         ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz-build)
+set_tests_properties(fuzz.load_state PROPERTIES LABELS "fuzz" TIMEOUT 1500)

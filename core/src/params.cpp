@@ -51,7 +51,8 @@ const ParamSpec* PluginSchema::find(const std::string& name) const {
 Config::Config(const ptree& element, const PluginSchema& schema, std::string where)
     : element_(element), schema_(schema), where_(std::move(where)) {
     if (auto attrs = element.get_child_optional("<xmlattr>")) {
-        for (const auto& [name, value] : *attrs) {
+        for (const auto& attribute : *attrs) {
+            const std::string& name = attribute.first;  // not a structured binding: clang 14 cannot capture one
             if (name == "type" || name == "library" || schema.find(name)) continue;  // library: where it came from
             bool isState = std::any_of(schema.stateAttributes().begin(), schema.stateAttributes().end(),
                                        [&](const ParamSpec& s) { return s.name == name; });
