@@ -65,7 +65,8 @@ class Runner:
 
     def _call(self, args):
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        subprocess.run([self.ricochet, *args], check=False, stdout=subprocess.DEVNULL)
+        # In the work directory: distribution outputs write their CSV tables to the current directory.
+        subprocess.run([self.ricochet, *args], check=False, stdout=subprocess.DEVNULL, cwd=self.work)
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
         self.spent += cpu
