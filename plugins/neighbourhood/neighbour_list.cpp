@@ -12,6 +12,7 @@
 // Exact continuation: a pair is in the lists if the criterion holds as seen by the one of the two that was
 // rebuilt last (inside the box the criterion is symmetric to the last bit). Each particle's centre, the
 // sequence number of its last rebuild and its offset window are saved, and the lists are made from them.
+#include "cell_grid.hpp"
 #include "ricochet/registry.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
@@ -177,18 +178,18 @@ private:
     // --- Offset windows (sliding images only) --------------------------------------------------------
     /// The window of a list made now: offsets [w * width, (w + windowCells_) * width], w in [0, n_x).
     std::int32_t currentWindow(double now) const {
-        const int w = int(std::floor(sys_.boundary->offset(now) / width_[0]));
-        return std::clamp(w, 0, n_[0] - 1);
+        const int w = int(std::floor(sys_.boundary->offset(now) / grid_.width(0)));
+        return std::clamp(w, 0, grid_.cells(0) - 1);
     }
     /// The offset now, less the start of i's window, unwrapped (the offset is kept modulo L_x).
     double offsetIntoWindow(std::uint32_t i, double now) const {
         const double Lx = sys_.boundary->length().x();
-        double d = sys_.boundary->offset(now) - window_[i] * width_[0];
+        double d = sys_.boundary->offset(now) - window_[i] * grid_.width(0);
         if (d < -0.5 * Lx) d += Lx;
         return d;
     }
     double windowEnd(std::uint32_t i, double now) const {
-        const double left = windowCells_ * width_[0] - offsetIntoWindow(i, now);
+        const double left = windowCells_ * grid_.width(0) - offsetIntoWindow(i, now);
         return now + std::max(left, 0.0) / sys_.boundary->slidingVelocity();
     }
     /// The x image of a partner across the sliding boundary depends on the offset now (kept modulo L_x, it
@@ -209,24 +210,25 @@ private:
         }
     }
     bool inBoundaryRow(std::uint32_t i) const {
-        const int ky = int((cellOf_[i] / std::uint32_t(n_[0])) % std::uint32_t(n_[1]));
-        return ky == 0 || ky == n_[1] - 1;
+        const int ky = grid_.row(grid_.cellOf(i));
+        return ky == 0 || ky == grid_.cells(1) - 1;
     }
 
     void setUpGrid(double cutoff) {
         const Vec3& L = sys_.boundary->length();
+        int n[3];
         for (int a = 0; a < 3; ++a) {
-            n_[a] = int(std::floor(L[a] / (cutoff * (1 + 1e-9))));
-            if (n_[a] < 3)
+            n[a] = int(std::floor(L[a] / (cutoff * (1 + 1e-9))));
+            if (n[a] < 3)
                 throw InputError("NeighbourList: the box is too small: L_" + std::string(1, "xyz"[a]) + " = " +
-                                 formatDouble(L[a]) + " holds " + std::to_string(n_[a]) + " cells of sigma_max + shell = " +
+                                 formatDouble(L[a]) + " holds " + std::to_string(n[a]) + " cells of sigma_max + shell = " +
                                  formatDouble(cutoff) + " (at least 3 are needed); use more particles or a smaller shell");
-            width_[a] = L[a] / n_[a];
         }
-        if (sliding_ && n_[0] < 3 + windowCells_)
+        if (sliding_ && n[0] < 3 + windowCells_)
             throw InputError("NeighbourList: with Lees-Edwards images the box needs at least " +
                              std::to_string(3 + windowCells_) + " cells of sigma_max + shell along x (L_x = " +
-                             formatDouble(L.x()) + " holds " + std::to_string(n_[0]) + "); use more particles along x");
+                             formatDouble(L.x()) + " holds " + std::to_string(n[0]) + "); use more particles along x");
+        grid_.setUp(n, L);
         windowMargin_ = 1e-9 * L.x();
     }
 
@@ -245,23 +247,17 @@ private:
                 centre_[i] = loaded_[i].centre;
                 rebuilt_[i] = loaded_[i].rebuilt;
                 window_[i] = loaded_[i].window;
-                if (window_[i] < 0 || window_[i] >= n_[0])
+                if (window_[i] < 0 || window_[i] >= grid_.cells(0))
                     throw InputError("NeighbourList: saved window " + std::to_string(window_[i]) + " of particle " +
-                                     std::to_string(i) + " is outside [0, " + std::to_string(n_[0]) + ")");
+                                     std::to_string(i) + " is outside [0, " + std::to_string(grid_.cells(0)) + ")");
             }
         }
         loaded_.clear();
         built_ = true;
         lastRebuild_ = rebuilt_.empty() ? 0 : *std::max_element(rebuilt_.begin(), rebuilt_.end());
-        const std::size_t cells = std::size_t(n_[0]) * n_[1] * n_[2];
-        cellOf_.assign(sys_.size(), 0);
-        std::vector<std::uint32_t> fill(cells, 0);
-        std::uint32_t fullest = 0;
-        for (std::uint32_t i = 0; i < sys_.size(); ++i) {
-            cellOf_[i] = cellOfPosition(centre_[i]);
-            fullest = std::max(fullest, ++fill[cellOf_[i]]);
-        }
-        layoutCells(std::max<std::uint32_t>(7, (fullest + 1) | 3u));
+        std::vector<std::uint32_t> member(sys_.size());
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) member[i] = grid_.cellOfPosition(centre_[i]);
+        grid_.fill(member);
     }
 
     /// Whether i (rather than j) decides about the pair: the one rebuilt last; the higher id at a tie.
@@ -300,21 +296,21 @@ private:
     template <class Visit>
     void forEachNearbyCentre(std::uint32_t i, Visit&& visit) const {
         int k[3];
-        coords(cellOf_[i], k);
+        grid_.coords(grid_.cellOf(i), k);
         for (int dz = -1; dz <= 1; ++dz) {
             int z = k[2] + dz, nz = 0;
-            wrapIndex(z, nz, n_[2]);
+            CellGrid::wrapIndex(z, nz, grid_.cells(2));
             for (int dy = -1; dy <= 1; ++dy) {
                 int y = k[1] + dy, ny = 0;
-                wrapIndex(y, ny, n_[1]);
+                CellGrid::wrapIndex(y, ny, grid_.cells(1));
                 if (sliding_ && ny != 0) {
                     visitStrip(i, k[0], y, z, ny, nz, visit);
                     continue;
                 }
                 for (int dx = -1; dx <= 1; ++dx) {
                     int x = k[0] + dx, nx = 0;
-                    wrapIndex(x, nx, n_[0]);
-                    visitCell(i, index(x, y, z), nx, ny, nz, visit);
+                    CellGrid::wrapIndex(x, nx, grid_.cells(0));
+                    visitCell(i, grid_.index(x, y, z), nx, ny, nz, visit);
                 }
             }
         }
@@ -328,14 +324,14 @@ private:
         const int first = ny > 0 ? kx - 1 - windowCells_ - w : kx - 1 + w;
         for (int d = 0; d < 3 + windowCells_; ++d) {
             const int raw = first + d;
-            const int x = ((raw % n_[0]) + n_[0]) % n_[0];
-            visitCell(i, index(x, y, z), (raw - x) / n_[0], ny, nz, visit);
+            const int x = ((raw % grid_.cells(0)) + grid_.cells(0)) % grid_.cells(0);
+            visitCell(i, grid_.index(x, y, z), (raw - x) / grid_.cells(0), ny, nz, visit);
         }
     }
 
     template <class Visit>
     void visitCell(std::uint32_t i, int cell, int nx, int ny, int nz, Visit& visit) const {
-        const std::uint32_t* block = cells_.data() + std::size_t(cell) * stride_;
+        const std::uint32_t* block = grid_.block(std::size_t(cell));
         const std::uint8_t image = ImageCode::pack(nx, ny, nz);
         const Vec3& ci = centre_[i];
         const Vec3& L = sys_.boundary->length();
@@ -354,8 +350,8 @@ private:
 
     /// x separation ex - ny * offset closest to zero for offsets in i's window (with a margin for rounding).
     double nearestOverWindow(std::uint32_t i, double ex, int ny) const {
-        const double start = window_[i] * width_[0] - windowMargin_;
-        const double end = (window_[i] + windowCells_) * width_[0] + windowMargin_;
+        const double start = window_[i] * grid_.width(0) - windowMargin_;
+        const double end = (window_[i] + windowCells_) * grid_.width(0) + windowMargin_;
         const double a = ex - ny * start, b = ex - ny * end;
         if ((a > 0) != (b > 0)) return 0;
         return std::min(std::fabs(a), std::fabs(b));
@@ -398,51 +394,7 @@ private:
 
     void moveCentre(std::uint32_t i, const Vec3& r) {
         centre_[i] = r;
-        const std::uint32_t c = cellOfPosition(r);
-        if (c == cellOf_[i]) return;
-        removeFromCell(i);
-        insertIntoCell(i, c);
-    }
-
-    static void wrapIndex(int& k, int& image, int n) {
-        if (k < 0) k += n, image = -1;
-        else if (k >= n) k -= n, image = 1;
-    }
-    int index(int x, int y, int z) const { return x + n_[0] * (y + n_[1] * z); }
-    void coords(std::uint32_t c, int k[3]) const {
-        k[0] = int(c % std::uint32_t(n_[0]));
-        c /= std::uint32_t(n_[0]);
-        k[1] = int(c % std::uint32_t(n_[1]));
-        k[2] = int(c / std::uint32_t(n_[1]));
-    }
-    std::uint32_t cellOfPosition(const Vec3& r) const {
-        int k[3];
-        for (int a = 0; a < 3; ++a) k[a] = std::clamp(int(std::floor(r[a] / width_[a])), 0, n_[a] - 1);
-        return std::uint32_t(index(k[0], k[1], k[2]));
-    }
-
-    /// Grid of centres as cell blocks [count, id, id, ...], as in CellList; slot_[i] is i's place in its block.
-    void layoutCells(std::uint32_t capacity) {
-        stride_ = capacity + 1;
-        cells_.assign(std::size_t(n_[0]) * n_[1] * n_[2] * stride_, 0);
-        slot_.assign(sys_.size(), 0);
-        for (std::uint32_t i = 0; i < sys_.size(); ++i) insertIntoCell(i, cellOf_[i]);
-    }
-    void insertIntoCell(std::uint32_t i, std::uint32_t c) {
-        cellOf_[i] = c;
-        std::uint32_t* block = cells_.data() + std::size_t(c) * stride_;
-        if (block[0] + 1 == stride_) {
-            layoutCells(2 * (stride_ - 1));  // full: double every cell's capacity (re-inserts i too)
-            return;
-        }
-        slot_[i] = ++block[0];
-        block[block[0]] = i;
-    }
-    void removeFromCell(std::uint32_t i) {
-        std::uint32_t* block = cells_.data() + std::size_t(cellOf_[i]) * stride_;
-        const std::uint32_t last = block[block[0]--];
-        block[slot_[i]] = last;
-        slot_[last] = slot_[i];
+        grid_.move(i, grid_.cellOfPosition(r));
     }
 
     System& sys_;
@@ -452,8 +404,6 @@ private:
     int windowCells_;
     double cutoff2_ = 0, exitRadius2_ = 0, windowMargin_ = 0;
     bool sliding_ = false;
-    int n_[3] = {0, 0, 0};
-    double width_[3] = {1, 1, 1};
     // Per particle (saved): the centre of its bounding sphere, the sequence number of its last rebuild, and
     // its offset window.
     std::vector<Vec3> centre_;
@@ -462,9 +412,7 @@ private:
     std::uint64_t lastRebuild_ = 0;
     std::vector<Saved> loaded_;
     bool built_ = false;
-    // Grid of centres.
-    std::uint32_t stride_ = 1;
-    std::vector<std::uint32_t> cells_, slot_, cellOf_;
+    CellGrid grid_;  ///< of the centres
     // Lists: particle i's neighbours are entries_[i * capacity_ + k], k < length_[i] (id and image packed).
     std::uint32_t capacity_ = 0;
     std::vector<std::uint32_t> length_, entries_;

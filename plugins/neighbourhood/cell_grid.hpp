@@ -1,0 +1,96 @@
+#pragma once
+// A grid of cells over the box, shared by the CellList and NeighbourList neighbourhoods. Each cell is a block
+// [count, id, id, ...] of one capacity for all (doubled for all when one fills up: rare, O(cells)), so a scan
+// reads contiguous memory; slot_ is each particle's place in its block. The order inside a block is
+// irrelevant to the results (predictions are minima over a total order), so only the cell of each particle
+// needs saving.
+#include "ricochet/particle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace ricochet {
+
+class CellGrid {
+public:
+    /// n[a] cells along each axis of a box of sides L.
+    void setUp(const int n[3], const Vec3& L) {
+        for (int a = 0; a < 3; ++a) n_[a] = n[a], width_[a] = L[a] / n[a];
+    }
+    int cells(int axis) const { return n_[axis]; }
+    double width(int axis) const { return width_[axis]; }
+    std::size_t size() const { return std::size_t(n_[0]) * n_[1] * n_[2]; }
+
+    int index(int x, int y, int z) const { return x + n_[0] * (y + n_[1] * z); }
+    void coords(std::uint32_t c, int k[3]) const {
+        k[0] = int(c % std::uint32_t(n_[0]));
+        c /= std::uint32_t(n_[0]);
+        k[1] = int(c % std::uint32_t(n_[1]));
+        k[2] = int(c / std::uint32_t(n_[1]));
+    }
+    /// Row (y index) of cell c.
+    int row(std::uint32_t c) const { return int((c / std::uint32_t(n_[0])) % std::uint32_t(n_[1])); }
+    /// Cell of a position (clamped: a point a rounding error outside the box belongs to the face cell).
+    std::uint32_t cellOfPosition(const Vec3& r) const {
+        int k[3];
+        for (int a = 0; a < 3; ++a) k[a] = std::clamp(int(std::floor(r[a] / width_[a])), 0, n_[a] - 1);
+        return std::uint32_t(index(k[0], k[1], k[2]));
+    }
+    /// Folds a neighbouring index k back into [0, n), noting the periodic image it came from.
+    static void wrapIndex(int& k, int& image, int n) {
+        if (k < 0) k += n, image = -1;
+        else if (k >= n) k -= n, image = 1;
+    }
+
+    /// Places every particle: particle i in cell cellOfParticle[i].
+    void fill(const std::vector<std::uint32_t>& cellOfParticle) {
+        cell_ = cellOfParticle;
+        std::vector<std::uint32_t> count(size(), 0);
+        std::uint32_t fullest = 0;
+        for (std::uint32_t c : cell_) fullest = std::max(fullest, ++count[c]);
+        layout(std::max<std::uint32_t>(7, (fullest + 1) | 3u));  // count + ids: a multiple of 4 words
+    }
+    std::uint32_t cellOf(std::uint32_t i) const { return cell_[i]; }
+    const std::vector<std::uint32_t>& membership() const { return cell_; }
+    /// Block of cell c: block[0] members, ids in block[1 .. block[0]].
+    const std::uint32_t* block(std::size_t c) const { return cells_.data() + c * stride_; }
+
+    void move(std::uint32_t i, std::uint32_t c) {
+        if (c == cell_[i]) return;
+        remove(i);
+        insert(i, c);
+    }
+
+private:
+    void layout(std::uint32_t capacity) {
+        stride_ = capacity + 1;
+        cells_.assign(size() * stride_, 0);
+        slot_.assign(cell_.size(), 0);
+        for (std::uint32_t i = 0; i < cell_.size(); ++i) insert(i, cell_[i]);
+    }
+    void insert(std::uint32_t i, std::uint32_t c) {
+        cell_[i] = c;
+        std::uint32_t* b = cells_.data() + std::size_t(c) * stride_;
+        if (b[0] + 1 == stride_) {
+            layout(2 * (stride_ - 1));  // full: double every cell's capacity (re-inserts i too)
+            return;
+        }
+        slot_[i] = ++b[0];
+        b[b[0]] = i;
+    }
+    void remove(std::uint32_t i) {
+        std::uint32_t* b = cells_.data() + std::size_t(cell_[i]) * stride_;
+        const std::uint32_t last = b[b[0]--];
+        b[slot_[i]] = last;
+        slot_[last] = slot_[i];
+    }
+
+    int n_[3] = {0, 0, 0};
+    double width_[3] = {1, 1, 1};
+    std::uint32_t stride_ = 1;
+    std::vector<std::uint32_t> cells_, slot_, cell_;
+};
+
+}  // namespace ricochet
