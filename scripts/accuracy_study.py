@@ -360,7 +360,7 @@ def main():
         w("![Mean free time against 1/N, cubic and 14.4:1:1 boxes](img/accuracy_finite_size.png)\n")
     if outCost:
         w("## D. What each optional output costs\n")
-        w("N = 7200 at nσ³ = 0.7, α = 0.7 in steady shear, 10⁶ collisions, the default `Shear` output always "
+        w("N = 7200 at nσ³ = 0.7, α = 0.7 in steady shear, the default `Shear` output always "
           "present, one `--add-output` each, 5·10⁵ collisions from the same equilibrated state (best of two runs; "
           "`Trajectory` writes a frame of all 7200 particles every unit of time, i.e. every ~9 collisions per particle).\n")
         w("| added output | CPU s (best of 2) | relative to none |")
