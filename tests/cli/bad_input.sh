@@ -114,7 +114,8 @@ else
 fi
 
 # A really full file system, where an unprivileged mount namespace may mount a 64 KiB tmpfs.
-if command -v unshare >/dev/null && unshare -rm true 2>/dev/null; then
+mkdir probe
+if command -v unshare >/dev/null && unshare -rm mount -t tmpfs -o size=64k tmpfs probe 2>/dev/null; then
     mkdir tiny
     cp good.xml.gz tiny/state.xml.gz
     big=$("$R" init --cells 12,12,12 --seed 2 -o big.xml.gz >/dev/null && echo big.xml.gz)
