@@ -94,6 +94,9 @@ expect_write_failure "run -o a directory" "adir" -- "$R" run good.xml.gz --colli
 expect_write_failure "edit -o in a missing folder" "nodir/e.xml.gz" -- "$R" edit good.xml.gz -o nodir/e.xml.gz --set Interaction.alpha=0.5
 expect_write_failure "init -o in a missing folder" "nodir/i.xml.gz" -- "$R" init --cells 3,3,3 -o nodir/i.xml.gz
 [ ! -e nodir ] || fail "a failed command created the missing folder"
+# A negative density asked of edit (the state-file form is negative_box.xml above).
+expect_write_failure "edit --density -1" "--density -1" -- "$R" edit good.xml.gz -o out.xml.gz --density -1
+grep -q "positive" err.txt || fail "edit --density -1: the cause is not given: $(cat err.txt)"
 
 # A full disk: /dev/full takes the data and fails on flush with ENOSPC. It is written in place (renaming a
 # temporary over a device would replace it with a file).
