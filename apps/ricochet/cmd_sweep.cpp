@@ -99,6 +99,7 @@ int sweep(const std::vector<std::string>& args) {
         ("status", po::value<std::string>(), "show what is done, running, stopped and failed in this folder")
         ("table", po::value<std::string>(), "print the table (CSV, one row per state point) of this folder")
         ("retry-failed", "run failed tasks again (by default a failed task stays failed)")
+        ("recombine", po::value<std::string>(), "rewrite every finished task's result.json in this folder from its pieces")
         ("quiet,q", "no progress line");
     po::positional_options_description positional;
     positional.add("sweep", 1);
@@ -110,6 +111,15 @@ int sweep(const std::vector<std::string>& args) {
     if (vm.count("status")) {
         const std::string dir = vm["status"].as<std::string>();
         return printStatus(folderSweep(dir), dir, std::cout);
+    }
+    if (vm.count("recombine")) {
+        const std::string dir = vm["recombine"].as<std::string>();
+        const SweepSpec spec = folderSweep(dir);
+        TaskContext context{&spec, dir, selfExecutable(), false};
+        int count = 0;
+        for (const auto& t : spec.tasks()) count += recombineTask(context, t);
+        std::printf("recombined %d finished tasks\n", count);
+        return kOk;
     }
     if (vm.count("table")) {
         const std::string dir = vm["table"].as<std::string>();

@@ -24,6 +24,38 @@ const std::string* FlatJson::text(const std::string& name) const {
     return nullptr;
 }
 
+namespace {
+
+/// A 3-vector as <key>_x, _y, _z and a 3x3 matrix as <key>_xx, _xy, ...: the pieces of a task combine them
+/// like any scalar, and the sweep can derive from them what a piece withheld.
+void flattenArray(const std::string& key, const boost::property_tree::ptree& array, FlatJson& out) {
+    static const char* axes[] = {"x", "y", "z"};
+    // pressure_tensor_err -> pressure_tensor_xy_err, so every value keeps its error under <name>_err.
+    const bool isError = key.size() > 4 && key.compare(key.size() - 4, 4, "_err") == 0;
+    const std::string base = isError ? key.substr(0, key.size() - 4) : key, suffix = isError ? "_err" : "";
+    std::size_t a = 0;
+    for (const auto& [unused, row] : array) {
+        (void)unused;
+        if (a >= 3) return;
+        if (row.empty()) {
+            const std::string& d = row.data();
+            out.numbers.emplace_back(base + "_" + axes[a] + suffix, d == "null" ? NAN : parseDouble(d, key));
+        } else {
+            std::size_t b = 0;
+            for (const auto& [unused2, cell] : row) {
+                (void)unused2;
+                if (b >= 3) break;
+                const std::string& d = cell.data();
+                out.numbers.emplace_back(base + "_" + axes[a] + axes[b] + suffix, d == "null" ? NAN : parseDouble(d, key));
+                ++b;
+            }
+        }
+        ++a;
+    }
+}
+
+}  // namespace
+
 FlatJson readFlatJson(const std::string& path) {
     boost::property_tree::ptree tree;
     try {
@@ -35,7 +67,10 @@ FlatJson readFlatJson(const std::string& path) {
     }
     FlatJson out;
     for (const auto& [key, value] : tree) {
-        if (!value.empty()) continue;  // arrays
+        if (!value.empty()) {
+            flattenArray(key, value, out);
+            continue;
+        }
         const std::string& data = value.data();
         if (data == "null") {
             out.numbers.emplace_back(key, NAN);

@@ -26,6 +26,8 @@ struct TaskContext {
 };
 
 Outcome runTask(const TaskContext& context, const Task& task);
+/// Rewrites a finished task's result.json from its pieces; false if the task is not finished.
+bool recombineTask(const TaskContext& context, const Task& task);
 
 enum class TaskState { Pending, Partial, Running, Done, Failed };
 struct TaskStatus {
