@@ -202,6 +202,8 @@ void loadEvents(System& system, const ptree& element, const std::string& where) 
 }  // namespace
 
 std::string readMaybeCompressed(const std::string& path) {
+    struct stat st;
+    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw InputError(path + ": is a directory, not a state file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
     std::ostringstream buffer;

@@ -91,6 +91,11 @@ for opt in -o --results --summary; do
 done
 mkdir adir
 expect_write_failure "run -o a directory" "adir" -- "$R" run good.xml.gz --collisions 100 -o adir -q
+for cmd in info run; do  # a directory as the input
+    expect_write_failure "$cmd on a directory" "adir: is a directory" -- "$R" $cmd adir $([ $cmd = run ] && echo --collisions 10)
+done
+rc=0; "$R" check adir >out.txt 2>&1 || rc=$?
+[ "$rc" -eq 3 ] && grep -q "adir: is a directory" out.txt || fail "check on a directory: status $rc, $(cat out.txt)"
 expect_write_failure "edit -o in a missing folder" "nodir/e.xml.gz" -- "$R" edit good.xml.gz -o nodir/e.xml.gz --set Interaction.alpha=0.5
 expect_write_failure "init -o in a missing folder" "nodir/i.xml.gz" -- "$R" init --cells 3,3,3 -o nodir/i.xml.gz
 [ ! -e nodir ] || fail "a failed command created the missing folder"
