@@ -12,6 +12,7 @@ diff -u "$src/schemas/ricochet.xsd" "$tmp/ricochet.xsd" || { echo "schemas/ricoc
 shopt -s nullglob globstar
 count=0
 for state in "$src"/examples/**/*.xml.gz "$src"/examples/**/*.xml; do
+  gzip -cdf "$state" | sed -n '1,3p' | grep -q '<Ricochet' || continue  # e.g. sweep files: not states
   xmllint --noout --schema "$src/schemas/ricochet.xsd" "$state"
   count=$((count + 1))
 done
@@ -20,6 +21,10 @@ done
 "$ricochet" init --cells 3,3,3 -o "$tmp/s.xml" >/dev/null
 "$ricochet" run "$tmp/s.xml" --collisions 1000 -o "$tmp/e.xml" -q
 xmllint --noout --schema "$src/schemas/ricochet.xsd" "$tmp/e.xml"
+"$ricochet" init --cells 5,5,5 --density 0.9 -o "$tmp/dense.xml" >/dev/null  # NeighbourList, with <Centres>
+"$ricochet" run "$tmp/dense.xml" --collisions 1000 -o "$tmp/dense_end.xml" -q
+grep -q '<Centres>' "$tmp/dense_end.xml" || { echo "the dense state has no NeighbourList centres"; exit 1; }
+xmllint --noout --schema "$src/schemas/ricochet.xsd" "$tmp/dense_end.xml"
 sed 's/alpha="1"/alpha="one"/' "$tmp/s.xml" > "$tmp/bad.xml"
 if xmllint --noout --schema "$src/schemas/ricochet.xsd" "$tmp/bad.xml" 2>/dev/null; then
   echo "the schema accepted alpha=\"one\""; exit 1
