@@ -123,11 +123,15 @@ def value(summary, key):
     """(value, error) of an observable from a --summary JSON (flat: key, key_err)."""
     v = summary.get(key)
     e = summary.get(key + "_err")
-    if v is None and key == "viscosity_stress" and summary.get("pressure_tensor"):
-        # Not steady by the Shear output's drift test, which then withholds the viscosity: -P_xy over the run.
-        v = -summary["pressure_tensor"][0][1]
-        errs = summary.get("pressure_tensor_err")
-        e = errs[0][1] if errs else None
+    if v is None and key == "viscosity_stress":
+        # Not steady by the Shear output's drift test, which then withholds the viscosity: -P_xy over the run
+        # (summaries hold the tensor as nested lists, or flattened as pressure_tensor_xy in later builds).
+        if summary.get("pressure_tensor_xy") is not None:
+            v, e = -summary["pressure_tensor_xy"], summary.get("pressure_tensor_xy_err")
+        elif summary.get("pressure_tensor"):
+            v = -summary["pressure_tensor"][0][1]
+            errs = summary.get("pressure_tensor_err")
+            e = errs[0][1] if errs else None
     return (float(v) if v is not None else float("nan")), (float(e) if e is not None else float("nan"))
 
 
