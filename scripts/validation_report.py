@@ -7,7 +7,8 @@
 
 SWEEP_DIR is the sweep's output folder (its sweep.xml gives the run lengths; the table is read with
 `ricochet sweep --table`, or from --table FILE). Errors are the standard error over independent runs when a
-point has two or more, else the run's own block-averaging error. Standard library only.
+point has three or more, else the runs' own block-averaging errors combined. --figures DIR draws the table
+with `ricochet plot` (needs /usr/bin/python3 with matplotlib); the report itself needs the standard library.
 """
 import argparse
 import csv
@@ -17,6 +18,7 @@ import os
 import re
 import subprocess
 import sys
+import tempfile
 import xml.etree.ElementTree as ET
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -32,11 +34,43 @@ def number(text):
 def read_table(args):
     if args.table:
         with open(args.table, newline="") as f:
-            text = f.read()
-    else:
-        text = subprocess.run([args.ricochet, "sweep", "--table", args.sweep_dir], check=True,
-                              capture_output=True, text=True).stdout
-    return [{k: number(v) for k, v in row.items()} for row in csv.DictReader(io.StringIO(text))]
+            return f.read()
+    return subprocess.run([args.ricochet, "sweep", "--table", args.sweep_dir], check=True,
+                          capture_output=True, text=True).stdout
+
+
+def collapsed(row):
+    """A mean free time orders of magnitude below the shear time: inelastic collapse, not a sheared fluid."""
+    return row.get("mean_free_time", math.nan) * row.get("shear_rate", 1) < 1e-3
+
+
+def draw_figures(args, text):
+    """PNGs <DIR>/validation.<key>.png by `ricochet plot`; returns the Markdown that shows two of them."""
+    os.makedirs(args.figures, exist_ok=True)
+    reader = csv.DictReader(io.StringIO(text))
+    kept = io.StringIO()
+    writer = csv.DictWriter(kept, reader.fieldnames, lineterminator="\n")
+    writer.writeheader()
+    for row in reader:
+        if collapsed({k: number(v) for k, v in row.items()}):  # off the scale and not sheared flow: left out
+            row.update({k: "" for k in row if k not in ("density", "alpha", "shear_rate", "particles", "runs", "failed")
+                        and not k.endswith(("_reference", "_reference_sd"))})
+        writer.writerow(row)
+    with tempfile.TemporaryDirectory() as work:
+        table = os.path.join(work, "validation.csv")
+        with open(table, "w") as f:
+            f.write(kept.getvalue())
+        subprocess.run([args.ricochet, "plot", table, "-o", args.figures], check=True, stdout=subprocess.DEVNULL)
+    for key in ("viscosity_dissipation", "v2_ratio_yx", "v2_ratio_zx", "compressibility_factor",
+                "normal_stress_in_plane", "normal_stress_out_of_plane", "mean_free_time", "collisions_per_second"):
+        try:  # only the figures the report shows are kept
+            os.remove(os.path.join(args.figures, f"validation.{key}.png"))
+        except FileNotFoundError:
+            pass
+    relative = os.path.relpath(args.figures, os.path.join(ROOT, "doc"))
+    return (f"![η* from the stress against density, a line per α; open squares: the reference]"
+            f"({relative}/validation.viscosity_stress.png)\n"
+            f"![Granular temperature against density, a line per α]({relative}/validation.temperature.png)\n")
 
 
 def fmt(value, error=math.nan, digits=4):
@@ -49,9 +83,11 @@ def fmt(value, error=math.nan, digits=4):
 
 
 def with_error(row, key):
-    """Value and its error: the spread over runs when there are several, else the run's own estimate."""
+    """Value and its error: the spread over runs when there are three or more (the standard error from two
+    runs is itself uncertain by ~70 %), else the runs' own block-averaging errors combined."""
     sem = row.get(key + "_sem", math.nan)
-    return row.get(key, math.nan), sem if math.isfinite(sem) else row.get(key + "_err", math.nan)
+    use_sem = math.isfinite(sem) and row.get("runs", 0) >= 3
+    return row.get(key, math.nan), sem if use_sem else row.get(key + "_err", math.nan)
 
 
 def describe_sweep(path):
@@ -72,9 +108,12 @@ def main():
     parser.add_argument("--ricochet", default=os.path.join(ROOT, "build", "apps", "ricochet"))
     parser.add_argument("--table", help="read this table instead of running `ricochet sweep --table`")
     parser.add_argument("--note", default="", help="a paragraph to add after the table (how the run went)")
+    parser.add_argument("--figures", metavar="DIR",
+                        help="also draw the table with `ricochet plot` into DIR (e.g. doc/img) and show two figures")
     args = parser.parse_args()
 
-    rows = read_table(args)
+    text = read_table(args)
+    rows = [{k: number(v) for k, v in row.items()} for row in csv.DictReader(io.StringIO(text))]
     sweep = describe_sweep(os.path.join(args.sweep_dir, "sweep.xml"))
     cells = [int(c) for c in sweep["cells"].split(",")]
     n = 4 * math.prod(cells)
@@ -89,9 +128,9 @@ def main():
           f"{sweep['runs']} independent runs per point (seeds {sweep['first_seed']}, {sweep['first_seed'] + 1}, …). "
           f"Runs finished per point: {min(finished)}–{max(finished)} "
           f"({sum(finished)} runs over {len(rows)} points). Errors: the standard error over the runs where a point "
-          "has two, else the run's block-averaging error. Commands:\n")
+          "has three or more, else the runs' block-averaging errors combined (√Σe²/n). Commands:\n")
     print("```\nricochet sweep examples/sweeps/viscosity_table.xml --out viscosity --jobs 1\n"
-          "scripts/validation_report.py viscosity > doc/validation.md\n```\n")
+          "scripts/validation_report.py viscosity --figures doc/img > doc/validation.md\n```\n")
     print("Reference: the reference study (N = 7200, 14.4:1:1 box; `tests/data/paper_viscosity_subset.csv`, "
           "standard deviation over ≥ 10 runs of 10⁷ collisions). Kinetic theory: Lun et al. (1984), Navier–Stokes "
           "order, Carnahan–Starling χ. η₋* and η₀* are the normal-stress coefficients `normal_stress_in_plane` and "
@@ -100,6 +139,7 @@ def main():
           "⟨V_y²⟩/⟨V_x²⟩ | ⟨V_z²⟩/⟨V_x²⟩ | Z | η₋* | η₀* | γ̇ t_mft | coll/s |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     deviations = []
+    collapses = 0
     for r in rows:
         rho, alpha = r["density"], r["alpha"]
         t_theory, eta_theory, _ = lun_theory(rho, alpha)
@@ -116,7 +156,16 @@ def main():
                       fmt(*with_error(r, "compressibility_factor")), fmt(*with_error(r, "normal_stress_in_plane")),
                       fmt(*with_error(r, "normal_stress_out_of_plane")), fmt(*with_error(r, "mean_free_time")),
                       f"{rate:.2g}" if math.isfinite(rate) else "–"]
-        print(f"| {rho:g} | {alpha:g} | " + " | ".join(cells_text) + " |")
+        collapses += collapsed(r)
+        print(f"| {rho:g} | {alpha:g}{' †' if collapsed(r) else ''} | " + " | ".join(cells_text) + " |")
+    if collapses:
+        print("\n† Inelastic collapse: the mean free time fell to ~10⁻⁵–10⁻⁶ (γ̇ t_mft < 10⁻³) as particles formed "
+              "clusters colliding ever faster, so the production covers almost no strain and its numbers do not "
+              "describe sheared flow. The reference study "
+              "has no value there and the figures leave it out; the build this sweep ran with predates the collapse detection of "
+              "`HardSphere.collapse_collisions` (doc/extremes.md), which stops such runs.")
+    if args.figures:
+        print("\n" + draw_figures(args, text))
     if deviations:
         print("\nDeviation of η* (stress) from the reference (combined one-σ uncertainty in brackets): "
               + "; ".join(deviations) + ".")
