@@ -13,7 +13,8 @@
 #   drift        elastic energy drift over 10^8 collisions (DRIFT_COLLISIONS=...), N = 32000, n = 0.5,
 #                relative drift per collision
 #   large        N = 10^6 (FCC 63^3) elastic, one collision per particle, with ricochet_bench
-#   billion      10^9 collisions (BILLION=...) of elastic N = 32000: no loss of time precision (rebasing)
+#   billion      10^9 collisions (BILLION=...) of elastic N = 32000 at n = 0.9 (BILLION_DENSITY=...; neighbour
+#                lists, the fastest case): no loss of time precision (rebasing), energy drift
 #
 # CPU seconds on the 2-core machine of doc/accuracy.md (Extremes section): restitution ~10 min, density ~8 min,
 # strain ~15 min at 10^6, drift ~6 min, large ~1 min, billion ~1 h.
@@ -88,7 +89,7 @@ EOF
     "$B" --cells 63 --phi 0.45 --equilibrate 1 --collisions 1 --per-particle --repeat 1 --no-output ;;
   billion)
     n=${BILLION:-1000000000}
-    "$R" init --cells 20,20,20 --density 0.5 --seed 5 -o b.xml.gz > /dev/null
+    "$R" init --cells 20,20,20 --density "${BILLION_DENSITY:-0.9}" --seed 5 -o b.xml.gz > /dev/null
     outcome "billion" b.xml.gz "$n"
     python3 -c "import json; d=json.load(open('billion.json')); print(f'    relative energy change {d[\"energy_relative_change\"]:.3e}, t = {d[\"sim_time\"]!r}, mean free time {d[\"mean_free_time\"]}')" ;;
   *) echo "unknown case $c"; exit 2 ;;
