@@ -13,7 +13,6 @@
 #define RICOCHET_HAS_PLUGIN_LOADER 1
 #endif
 
-#include <zlib.h>
 
 #include <cstdint>
 #include <cstdio>
@@ -23,28 +22,6 @@
 #include <unistd.h>
 
 namespace {
-
-std::string gzipped(const std::string& bytes) {
-    uLongf size = compressBound(uLong(bytes.size())) + 32;
-    std::string out(size, '\0');
-    z_stream z{};
-    deflateInit2(&z, 1, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
-    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
-    z.avail_in = uInt(bytes.size());
-    z.next_out = reinterpret_cast<Bytef*>(out.data());
-    z.avail_out = uInt(out.size());
-    deflate(&z, Z_FINISH);
-    out.resize(z.total_out);
-    deflateEnd(&z);
-    return out;
-}
-
-void writeFile(const std::string& path, const std::string& bytes) {
-    FILE* f = std::fopen(path.c_str(), "wb");
-    if (!f) std::abort();
-    std::fwrite(bytes.data(), 1, bytes.size(), f);
-    std::fclose(f);
-}
 
 void exercise(const std::string& path) {
     using namespace ricochet;
@@ -90,10 +67,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string bytes(reinterpret_cast<const char*>(data), size);
     try {
         const std::string plain = gFolder + "/input.xml";
-        writeFile(plain, bytes);
+        ricochet::writeAtomically(plain, bytes);
         exercise(plain);
         const std::string packed = gFolder + "/input.xml.gz";
-        writeFile(packed, gzipped(bytes));
+        ricochet::writeAtomically(packed, bytes);  // gzip-compressed, as a saved state is
         exercise(packed);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "fuzz: unexpected %s exception: %s\n", typeid(e).name(), e.what());
