@@ -12,7 +12,8 @@ add_library(ricochet_core SHARED
   src/text_util.cpp
   src/diagnostics.cpp
   src/registry.cpp
-  src/plugin_loader.cpp)
+  src/plugin_loader.cpp
+  src/output_sections.cpp)
 add_library(Ricochet::core ALIAS ricochet_core)
 target_include_directories(ricochet_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -55,6 +55,12 @@ std::string kindOfType(const std::string& type) {
     return kinds.front();
 }
 
+/// An output's section of the results: its name, by default its type.
+std::string sectionOf(const ptree& element) {
+    const std::string type = element.get<std::string>("<xmlattr>.type", "");
+    return element.get<std::string>("<xmlattr>.name", type);
+}
+
 /// Finds the element a --set path names: KIND (single kinds), KIND[TYPE] or KIND[k] (outputs, system
 /// events), Species[k].
 ptree& selectElement(ptree& root, const std::string& selector, const std::string& path) {
@@ -85,9 +91,12 @@ ptree& selectElement(ptree& root, const std::string& selector, const std::string
         if (k >= items.size()) throw InputError("--set " + path + ": there are only " + std::to_string(items.size()) + " " + kind + " elements");
         return *items[k];
     }
+    // An output is found by its results section first (two of one type differ only there), then by type.
+    for (ptree* item : items)
+        if (sectionOf(*item) == index) return *item;
     for (ptree* item : items)
         if (item->get<std::string>("<xmlattr>.type", "") == index) return *item;
-    throw InputError("--set " + path + ": no " + kind + " of type '" + index + "'");
+    throw InputError("--set " + path + ": no " + kind + " of type or name '" + index + "'");
 }
 
 void applySet(ptree& root, const std::string& assignment) {
@@ -141,19 +150,26 @@ void applyAdd(ptree& root, const std::string& spec, const System& before) {
     }
 }
 
-void applyRemove(ptree& root, const std::string& type) {
+/// Removes the first output or system event whose section (outputs) or type is `which`; false if none.
+bool removeFirst(ptree& root, const std::string& which, bool bySection) {
     for (const auto& kind : kListKinds) {
         ptree& list = root.get_child(listElement(kind));
         for (auto it = list.begin(); it != list.end(); ++it)
-            if (it->first == kind && it->second.get<std::string>("<xmlattr>.type", "") == type) {
+            if (it->first == kind &&
+                (bySection ? sectionOf(it->second) : it->second.get<std::string>("<xmlattr>.type", "")) == which) {
                 list.erase(it);
-                return;
+                return true;
             }
     }
+    return false;
+}
+
+void applyRemove(ptree& root, const std::string& type) {
+    if (removeFirst(root, type, true) || removeFirst(root, type, false)) return;
     for (const auto& kind : kSingleKinds)
         if (root.get<std::string>(kind + ".<xmlattr>.type", "") == type)
             throw InputError("--remove-plugin " + type + ": a state needs a " + kind + "; replace it with --add-plugin instead");
-    throw InputError("--remove-plugin " + type + ": the state has no output or system event of that type");
+    throw InputError("--remove-plugin " + type + ": the state has no output or system event of that type or name");
 }
 
 void scaleDensity(System& sys, double density) {
@@ -194,7 +210,7 @@ int edit(const std::vector<std::string>& args) {
          "Output[Thermo].block_collisions=1000, Species[0].mass=2")
         ("add-plugin", po::value<std::vector<std::string>>()->composing(),
          "TYPE[:name=value,...]: add an output or system event, or replace the dynamics/boundary/interaction/neighbourhood")
-        ("remove-plugin", po::value<std::vector<std::string>>()->composing(), "TYPE: remove an output or system event")
+        ("remove-plugin", po::value<std::vector<std::string>>()->composing(), "TYPE or NAME: remove an output (by name first) or system event")
         ("rescale-temperature", po::value<double>(), "rescale peculiar velocities to this temperature")
         ("zero-momentum", "remove the mean peculiar velocity")
         ("density", po::value<double>(), "scale box and positions to this number density (refused if it would overlap)")

@@ -18,7 +18,12 @@ const char* toString(ParamType type) {
 }
 
 PluginSchema::PluginSchema(std::string kind, std::string type, std::string doc)
-    : kind_(std::move(kind)), type_(std::move(type)), doc_(std::move(doc)) {}
+    : kind_(std::move(kind)), type_(std::move(type)), doc_(std::move(doc)) {
+    // Declared here for every output, so that none declares it itself and every one (a library's too) has
+    // it; the framework acts on it (output_sections.cpp), the output never reads it.
+    if (kind_ == "Output")
+        text("name", type_, "section of the results file and prefix in the summary; two outputs of one type need different names");
+}
 
 PluginSchema& PluginSchema::real(std::string name, std::string defaultValue, std::string unit, std::string doc,
                                  double min, double max) {

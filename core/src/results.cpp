@@ -44,6 +44,18 @@ void Results::table(const std::string& section, const std::string& name, const s
     entries_.push_back(std::move(e));
 }
 
+void Results::append(const Results& other, const std::string& from, const std::string& to) {
+    for (Entry e : other.entries_) {
+        if (e.section == from) e.section = to;
+        entries_.push_back(std::move(e));
+    }
+    for (const auto& [key, value] : other.texts_) {
+        const auto dot = key.find('.');
+        const std::string section = key.substr(0, dot);
+        texts_.emplace_back((section == from ? to : section) + key.substr(dot), value);
+    }
+}
+
 const Results::Entry* Results::find(const std::string& name) const {
     for (const auto& e : entries_)
         if (e.name == name) return &e;

@@ -1,6 +1,7 @@
 #include "ricochet/state_file.hpp"
 
 #include "ricochet/errors.hpp"
+#include "ricochet/output_sections.hpp"
 #include "ricochet/plugin_loader.hpp"
 #include "ricochet/registry.hpp"
 #include "ricochet/text_util.hpp"
@@ -10,6 +11,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -341,13 +343,40 @@ std::string formatXml(const ptree& tree) {
     return out.str();
 }
 
+namespace {
+
+/// A section name is an XML attribute and a prefix of summary keys: no '.', which separates that prefix.
+bool validSectionName(const std::string& name) {
+    if (name.empty() || name == "run") return false;  // "run": the scheduler's own section
+    return std::all_of(name.begin(), name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; });
+}
+
+/// Outputs are created like the other plugins, then given their section: two outputs writing to one
+/// section would mix their results, so that is refused, naming the element and the name.
+void addOutput(System& system, const ptree& element, const std::string& where) {
+    auto output = makePlugin<Output>(system, "Output", element, where);
+    const std::string at = where + "<Output type=\"" + output->type() + "\">";
+    const std::string name = Config(element, output->schema(), at).text("name");
+    const bool given = element.get_optional<std::string>("<xmlattr>.name").has_value();
+    if (!validSectionName(name))
+        throw InputError(at + ": name '" + name + "': use letters, digits, '_' and '-' (not 'run', the run's own section)");
+    for (std::size_t k = 0; k < system.outputs.size(); ++k)
+        if (sectionName(*system.outputs[k]) == name)
+            throw InputError(at + ": name '" + name + "'" + (given ? "" : " (the default: the type)") +
+                             " is already the results section of output " + std::to_string(k) + " (" +
+                             system.outputs[k]->type() + "); give this one another name, e.g. name=" + name + "2");
+    system.outputs.push_back(withSectionName(std::move(output), name));
+}
+
+}  // namespace
+
 void addPluginFromTree(System& system, const std::string& kind, const ptree& element, const std::string& where) {
     if (kind == "Dynamics") system.dynamics = makePlugin<Dynamics>(system, kind, element, where);
     else if (kind == "Boundary") system.boundary = makePlugin<Boundary>(system, kind, element, where);
     else if (kind == "Interaction") system.interaction = makePlugin<Interaction>(system, kind, element, where);
     else if (kind == "Neighbourhood") system.neighbourhood = makePlugin<Neighbourhood>(system, kind, element, where);
     else if (kind == "SystemEvent") system.systemEvents.push_back(makePlugin<SystemEvent>(system, kind, element, where));
-    else if (kind == "Output") system.outputs.push_back(makePlugin<Output>(system, kind, element, where));
+    else if (kind == "Output") addOutput(system, element, where);
     else throw InputError(where + ": unknown plugin kind '" + kind + "'");
 }
 

@@ -126,6 +126,8 @@ void roundTripEvery(const std::string& kind, int& checked) {
             auto saved = attributesOf(out);
             // Every parameter is saved (defaults included), with the value given or its default.
             for (const auto& p : entry.schema->params()) {
+                // An output's name is the framework's: saved around the output, not by it (output_sections.cpp).
+                if (kind == "Output" && p.name == "name") continue;
                 BOOST_TEST_CONTEXT("parameter " << p.name) {
                     BOOST_REQUIRE_MESSAGE(saved.count(p.name), name << " does not save parameter " << p.name);
                     const std::string expected = p.required() ? given[p.name] : p.defaultValue;

@@ -26,6 +26,9 @@ public:
     void table(const std::string& section, const std::string& name, const std::vector<std::string>& columns,
                const std::vector<std::vector<double>>& rows);
 
+    /// Appends everything in `other`, what it has in section `from` moved to section `to`.
+    void append(const Results& other, const std::string& from, const std::string& to);
+
     const std::vector<Entry>& entries() const { return entries_; }
     const Entry* find(const std::string& name) const;
     const std::string* findText(const std::string& name) const;
