@@ -1,6 +1,7 @@
 // ricochet sweep: a grid of state points × independent runs, each task a normal `ricochet init` + `ricochet
 // run` in a folder of its own, on local worker processes (--jobs) or on MPI ranks (mpirun, srun).
 #include "commands.hpp"
+#include "generate.hpp"
 #include "options.hpp"
 #include "sweep/coordinator.hpp"
 #include "sweep/mpi_workers.hpp"
@@ -8,8 +9,11 @@
 #include "sweep/report.hpp"
 
 #include "ricochet/errors.hpp"
+#include "ricochet/plugin_loader.hpp"
 #include "ricochet/state_file.hpp"
+#include "ricochet/text_util.hpp"
 
+#include <algorithm>
 #include <fcntl.h>
 #include <filesystem>
 #include <fstream>
@@ -49,8 +53,74 @@ bool lockFolder(const std::string& dir) {
     return fd >= 0 && (::flock(fd, LOCK_EX | LOCK_NB) == 0 || errno != EWOULDBLOCK);
 }
 
+std::string libraryRecord(const std::string& dir) { return dir + "/libraries.txt"; }
+
+/// The libraries an earlier start of the sweep in `dir` was given (none if it was given none).
+std::vector<std::string> recordedLibraries(const std::string& dir) {
+    std::vector<std::string> out;
+    if (!fs::exists(libraryRecord(dir))) return out;
+    for (const auto& line : split(readFile(libraryRecord(dir)), '\n'))
+        if (!line.empty()) out.push_back(line);
+    return out;
+}
+
+/// The plugin libraries of a sweep: those an earlier start recorded in the folder (loaded here, so a restart,
+/// or another MPI rank, needs no --load-plugin), then those of this command line, which the option parser
+/// has already loaded. The paths are absolute, as the loader resolved them.
+std::vector<std::string> sweepLibraries(const std::string& dir) {
+    std::vector<std::string> out;
+    for (const auto& library : recordedLibraries(dir)) {
+        try {
+            out.push_back(loadPluginLibrary(library).path);
+        } catch (const InputError& e) {
+            throw InputError(libraryRecord(dir) + " (the libraries an earlier start of this sweep was given): " + e.what());
+        }
+    }
+    for (const auto& library : loadedPluginLibraries())
+        if (std::find(out.begin(), out.end(), library.path) == out.end()) out.push_back(library.path);
+    return out;
+}
+
+/// Adds the sweep file's outputs to an initial state of every state point, in memory, as each task's
+/// `ricochet init` will: an unknown type, a bad parameter or two outputs with one name are reported with
+/// the file before any task starts. A state point that cannot be made at all is left to its task, which
+/// records why it failed, as without outputs.
+void checkOutputs(const SweepSpec& spec) {
+    if (spec.outputs.empty()) return;
+    bool first = true;
+    for (const auto& point : spec.points()) {
+        LatticeSpec lattice;
+        lattice.cells = point.cells;
+        lattice.density = point.density;
+        lattice.alpha = point.alpha;
+        lattice.shearRate = point.shearRate;
+        lattice.seed = spec.firstSeed;
+        std::unique_ptr<System> system;
+        try {
+            system = makeLatticeState(lattice);
+        } catch (const InputError&) {
+            continue;
+        }
+        for (const auto& output : spec.outputs) {
+            ptree element;
+            element.put("<xmlattr>.type", output.type);
+            for (const auto& [name, value] : output.parameters) element.put("<xmlattr>." + name, value);
+            try {
+                addPluginFromTree(*system, "Output", element, output.where);
+            } catch (const InputError& e) {
+                if (first) throw;  // the same everywhere: no need to name the point
+                throw InputError(std::string(e.what()) + " (at the state point density " + formatDouble(point.density) +
+                                 ", alpha " + formatDouble(point.alpha) + ", shear_rate " +
+                                 formatDouble(point.shearRate) + ", cells " + point.cellsText() + ")");
+            }
+        }
+        first = false;
+    }
+}
+
 /// Creates or checks the output folder. Returns an exit status, 0 to go on.
-int prepareFolder(const std::string& sweepFile, const SweepSpec& spec, const std::string& dir) {
+int prepareFolder(const std::string& sweepFile, const SweepSpec& spec, const std::string& dir,
+                  const std::vector<std::string>& libraries) {
     fs::create_directories(dir + "/tasks");
     if (!lockFolder(dir)) {
         std::fprintf(stderr, "ricochet sweep: another sweep is running on %s\n", dir.c_str());
@@ -64,6 +134,7 @@ int prepareFolder(const std::string& sweepFile, const SweepSpec& spec, const std
         return kUsage;
     }
     writeAtomically(copy, text);
+    if (!libraries.empty()) writeAtomically(libraryRecord(dir), join(libraries, "\n") + "\n");
     if (!spec.referencePath.empty()) writeAtomically(dir + "/reference.csv", readFile(spec.referencePath));
     return kOk;
 }
@@ -71,15 +142,17 @@ int prepareFolder(const std::string& sweepFile, const SweepSpec& spec, const std
 int runSweep(const std::string& sweepFile, const std::string& dir, int jobs, bool retryFailed, bool quiet) {
     const SweepSpec spec = loadSweep(sweepFile);
     const auto tasks = spec.tasks();
-    TaskContext context{&spec, fs::absolute(dir).lexically_normal().string(), selfExecutable(), retryFailed};
+    TaskContext context{&spec, fs::absolute(dir).lexically_normal().string(), selfExecutable(), retryFailed,
+                        sweepLibraries(dir)};
+    checkOutputs(spec);
     SweepOptions options{quiet};
-    if (launchedAsMpiRanks())
-        return runOnMpiRanks(context, tasks, jobs, options, [&] { return prepareFolder(sweepFile, spec, dir); });
+    auto prepare = [&] { return prepareFolder(sweepFile, spec, dir, context.libraries); };
+    if (launchedAsMpiRanks()) return runOnMpiRanks(context, tasks, jobs, options, prepare);
     if (jobs < 1) {
         std::fprintf(stderr, "ricochet sweep: --jobs must be at least 1 without MPI\n");
         return kUsage;
     }
-    if (int status = prepareFolder(sweepFile, spec, dir)) return status;
+    if (int status = prepare()) return status;
     installStopHandlers();
     std::vector<std::unique_ptr<WorkerSlot>> slots;
     for (int j = 0; j < jobs; ++j) slots.push_back(localSlot(context, tasks));
@@ -104,13 +177,16 @@ int sweep(const std::vector<std::string>& args) {
     po::positional_options_description positional;
     positional.add("sweep", 1);
     po::variables_map vm;
-    const std::string synopsis = std::string("FILE.xml --out DIR [--jobs N] | --status DIR | --table DIR\n") +
+    const std::string synopsis = std::string("FILE.xml --out DIR [--jobs N] [--load-plugin LIB]... | --status DIR | --table DIR\n") +
                                  "  (this build: MPI " + (builtWithMpi() ? "on: mpirun/srun start ranks" : "off: local workers only") + ")";
     if (auto status = parseOptions("sweep", synopsis, options, positional, args, vm))
         return *status;
     if (vm.count("status")) {
         const std::string dir = vm["status"].as<std::string>();
-        return printStatus(folderSweep(dir), dir, std::cout);
+        const int status = printStatus(folderSweep(dir), dir, std::cout);
+        if (const auto libraries = recordedLibraries(dir); !libraries.empty())
+            std::cout << "plugin libraries given to every task: " << join(libraries, " ") << "\n";
+        return status;
     }
     if (vm.count("recombine")) {
         const std::string dir = vm["recombine"].as<std::string>();

@@ -110,7 +110,36 @@ void readTable(const ptree& sweep, const std::string& path, bool withReference, 
     }
 }
 
+/// The element is checked against the plugin's schema only when the sweep starts (cmd_sweep.cpp), once the
+/// plugin libraries are loaded: --status and --table must work without them.
+ExtraOutput readOutput(const ptree& element, const std::string& path) {
+    const Element o(element, path + ": <Output>");
+    ExtraOutput out{o.text("type"), {}, path + ": "};
+    const std::string where = path + ": <Output type=\"" + out.type + "\">";
+    for (const auto& [name, value] : element.get_child("<xmlattr>")) {
+        const std::string text = value.data();
+        if (name == "type") continue;
+        if (name == "library")
+            throw InputError(where + ": library=\"" + text + "\": give a plugin library as ricochet sweep --load-plugin LIB");
+        if (text.find(',') != std::string::npos)
+            throw InputError(where + ": " + name + "='" + text + "': a value cannot contain ',' (ricochet init --add-output "
+                             "separates parameters with it)");
+        out.parameters.emplace_back(name, text);
+    }
+    for (const auto& [tag, child] : element)
+        if (tag != "<xmlattr>" && tag != "<xmlcomment>")
+            throw InputError(where + ": unexpected element <" + tag + "> (an output here has attributes only)");
+    return out;
+}
+
 }  // namespace
+
+std::string ExtraOutput::commandLine() const {
+    std::string text = type;
+    for (std::size_t k = 0; k < parameters.size(); ++k)
+        text += (k ? "," : ":") + parameters[k].first + "=" + parameters[k].second;
+    return text;
+}
 
 std::string StatePoint::cellsText(char sep) const {
     return std::to_string(cells[0]) + sep + std::to_string(cells[1]) + sep + std::to_string(cells[2]);
@@ -155,6 +184,8 @@ std::string SweepSpec::fingerprint() const {
     std::string text;
     for (const auto& t : tasks()) text += t.id + "\n";
     for (const auto& s : segments()) text += std::to_string(s.collisions) + (s.production ? "p\n" : "e\n");
+    // What the tasks' states measure; nothing is added without outputs, so older folders keep their fingerprint.
+    for (const auto& o : outputs) text += "output " + o.commandLine() + "\n";
     return text;
 }
 
@@ -174,9 +205,9 @@ SweepSpec loadSweep(const std::string& path, bool withReference) {
     spec.snapshotEvery = length.count("snapshot_every", 0, 0);  // 0: one piece per stage
     readTable(*root, path, withReference, spec);
     for (const auto& [tag, element] : *root) {
-        (void)element;
-        static const std::set<std::string> known{"<xmlattr>", "<xmlcomment>", "Grid", "Runs", "Length", "Table"};
+        static const std::set<std::string> known{"<xmlattr>", "<xmlcomment>", "Grid", "Runs", "Length", "Table", "Output"};
         if (!known.count(tag)) throw InputError(path + ": unexpected element <" + tag + "> in <Sweep>");
+        if (tag == "Output") spec.outputs.push_back(readOutput(element, path));
     }
     return spec;
 }

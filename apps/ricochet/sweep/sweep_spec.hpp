@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ricochet::sweep {
@@ -34,6 +35,15 @@ struct TableKey {
     std::string referenceColumn;  ///< column of the reference file with the published value, or empty
 };
 
+/// An output added to every task's initial state (`<Output type="..." .../>` in the sweep file, passed to
+/// `ricochet init --add-output`).
+struct ExtraOutput {
+    std::string type;
+    std::vector<std::pair<std::string, std::string>> parameters;  ///< in the file's order
+    std::string where;                                            ///< "FILE: " (messages append the element)
+    std::string commandLine() const;                              ///< TYPE[:name=value,...]
+};
+
 struct SweepSpec {
     std::vector<double> densities, alphas, shearRates;
     std::vector<std::array<int, 3>> cells;
@@ -41,6 +51,7 @@ struct SweepSpec {
     std::uint64_t firstSeed = 1;
     std::uint64_t equilibrate = 0, production = 0, snapshotEvery = 0;
     std::vector<TableKey> keys;
+    std::vector<ExtraOutput> outputs;
     std::string referencePath;  ///< absolute or relative to the working directory; empty: no reference
 
     std::vector<StatePoint> points() const;

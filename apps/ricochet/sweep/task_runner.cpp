@@ -239,13 +239,21 @@ private:
         return false;
     }
 
+    /// argv of a child `ricochet COMMAND`, the sweep's plugin libraries first.
+    std::vector<std::string> command(const std::string& name) const {
+        std::vector<std::string> argv{c_.executable, name};
+        for (const auto& library : c_.libraries) argv.insert(argv.end(), {"--load-plugin", library});
+        return argv;
+    }
+
     bool initialState() {
         const auto& p = task_.point;
         const std::string partial = path(segmentName(0) + ".partial.xml.gz");
-        if (!step({c_.executable, "init", "--cells", p.cellsText(), "--density", fmt(p.density), "--alpha", fmt(p.alpha),
-                   "--shear-rate", fmt(p.shearRate), "--seed", std::to_string(task_.seed), "-o", partial},
-                  "ricochet init"))
-            return false;
+        auto argv = command("init");
+        argv.insert(argv.end(), {"--cells", p.cellsText(), "--density", fmt(p.density), "--alpha", fmt(p.alpha),
+                                 "--shear-rate", fmt(p.shearRate), "--seed", std::to_string(task_.seed), "-o", partial});
+        for (const auto& o : c_.spec->outputs) argv.insert(argv.end(), {"--add-output", o.commandLine()});
+        if (!step(argv, "ricochet init")) return false;
         fs::rename(partial, path(segmentName(0) + ".xml.gz"));
         appendLine(path("history.log"), "segment 0 done");
         return true;
@@ -254,10 +262,10 @@ private:
     bool piece(std::size_t k) {
         const std::string from = path(segmentName(k - 1) + ".xml.gz"), stem = path(segmentName(k));
         const auto& s = segments_[k - 1];
-        if (!step({c_.executable, "run", from, "--collisions", std::to_string(s.collisions), "-o", stem + ".partial.xml.gz",
-                   "--results", stem + ".partial.results.xml", "--summary", stem + ".partial.json", "-q"},
-                  "segment " + std::to_string(k) + " (ricochet run)"))
-            return false;
+        auto argv = command("run");
+        argv.insert(argv.end(), {from, "--collisions", std::to_string(s.collisions), "-o", stem + ".partial.xml.gz",
+                                 "--results", stem + ".partial.results.xml", "--summary", stem + ".partial.json", "-q"});
+        if (!step(argv, "segment " + std::to_string(k) + " (ricochet run)")) return false;
         // State first, summary last: the summary's presence is what marks the piece finished.
         fs::rename(stem + ".partial.xml.gz", stem + ".xml.gz");
         fs::rename(stem + ".partial.results.xml", stem + ".results.xml");

@@ -10,6 +10,7 @@
 #include "sweep_spec.hpp"
 
 #include <string>
+#include <vector>
 
 namespace ricochet::sweep {
 
@@ -23,6 +24,7 @@ struct TaskContext {
     std::string outDir;
     std::string executable;  ///< the ricochet program to spawn
     bool retryFailed = false;
+    std::vector<std::string> libraries;  ///< absolute paths, given to every child as --load-plugin
 };
 
 Outcome runTask(const TaskContext& context, const Task& task);
