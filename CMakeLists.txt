@@ -10,6 +10,9 @@ endif()
 # -O2 without -ffast-math: collision arithmetic must be IEEE-exact so runs are reproducible.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No fused multiply-add contraction anywhere: predictions and collisions must round identically, and the
+# vectorised prediction (AVX-512, chosen at run time) must give the same bits as the scalar one.
+add_compile_options(-ffp-contract=off)
 
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -11,10 +11,7 @@ constexpr std::uint32_t kAbsent = std::numeric_limits<std::uint32_t>::max();
 }
 
 void EventQueue::reset(std::uint32_t size, double start, double width, std::uint32_t buckets) {
-    key_.assign(size, INFINITY);
-    next_.assign(size, kNone);
-    prev_.assign(size, kNone);
-    bucket_.assign(size, kAbsent);
+    nodes_.assign(size, Node{INFINITY, kNone, kNone, kAbsent});
     nBuckets_ = buckets < 1 ? 1 : buckets;
     head_.assign(nBuckets_ + 1, kNone);
     start_ = start;
@@ -36,39 +33,40 @@ std::uint32_t EventQueue::bucketOf(double time) const {
 
 void EventQueue::link(std::uint32_t id, std::uint32_t b) {
     if (b == current_ && currentSorted_) {  // keep the sorted current bucket sorted
-        bucket_[id] = b;
+        nodes_[id].bucket = b;
         std::int32_t before = kNone, after = head_[b];
-        while (after != kNone && this->before(std::uint32_t(after), id)) before = after, after = next_[after];
-        prev_[id] = before;
-        next_[id] = after;
-        if (before != kNone) next_[before] = std::int32_t(id);
+        while (after != kNone && this->before(std::uint32_t(after), id)) before = after, after = nodes_[after].next;
+        nodes_[id].prev = before;
+        nodes_[id].next = after;
+        if (before != kNone) nodes_[before].next = std::int32_t(id);
         else head_[b] = std::int32_t(id);
-        if (after != kNone) prev_[after] = std::int32_t(id);
+        if (after != kNone) nodes_[after].prev = std::int32_t(id);
         return;
     }
-    bucket_[id] = b;
-    prev_[id] = kNone;
-    next_[id] = head_[b];
-    if (head_[b] != kNone) prev_[head_[b]] = std::int32_t(id);
+    Node& node = nodes_[id];
+    node.bucket = b;
+    node.prev = kNone;
+    node.next = head_[b];
+    if (head_[b] != kNone) nodes_[head_[b]].prev = std::int32_t(id);
     head_[b] = std::int32_t(id);
 }
 
 void EventQueue::unlink(std::uint32_t id) {
-    std::uint32_t b = bucket_[id];
-    if (prev_[id] != kNone) next_[prev_[id]] = next_[id];
-    else head_[b] = next_[id];
-    if (next_[id] != kNone) prev_[next_[id]] = prev_[id];
-    bucket_[id] = kAbsent;
+    Node& node = nodes_[id];
+    if (node.prev != kNone) nodes_[node.prev].next = node.next;
+    else head_[node.bucket] = node.next;
+    if (node.next != kNone) nodes_[node.next].prev = node.prev;
+    node.bucket = kAbsent;
 }
 
 void EventQueue::update(std::uint32_t id, double time) {
-    if (bucket_[id] != kAbsent) unlink(id);
+    if (nodes_[id].bucket != kAbsent) unlink(id);
     else ++count_;
-    key_[id] = time;
+    nodes_[id].key = time;
     std::uint32_t b = bucketOf(time);
     link(id, b);
     if (cachedTop_ == std::int32_t(id)) cachedTop_ = kNone;
-    else if (cachedTop_ != kNone && bucket_[cachedTop_] == nBuckets_) {
+    else if (cachedTop_ != kNone && nodes_[cachedTop_].bucket == nBuckets_) {
         // The cached top sits at +infinity in the overflow: any finite entry may now win, in any bucket.
         if (b != nBuckets_) cachedTop_ = kNone;
         else if (before(id, std::uint32_t(cachedTop_))) cachedTop_ = std::int32_t(id);
@@ -76,7 +74,7 @@ void EventQueue::update(std::uint32_t id, double time) {
 }
 
 void EventQueue::erase(std::uint32_t id) {
-    if (bucket_[id] == kAbsent) return;
+    if (nodes_[id].bucket == kAbsent) return;
     unlink(id);
     --count_;
     if (cachedTop_ == std::int32_t(id)) cachedTop_ = kNone;
@@ -87,13 +85,13 @@ void EventQueue::advanceWindow() {
     std::int32_t list = head_[nBuckets_];
     head_[nBuckets_] = kNone;
     double earliest = INFINITY;
-    for (std::int32_t k = list; k != kNone; k = next_[k]) earliest = std::min(earliest, key_[k]);
+    for (std::int32_t k = list; k != kNone; k = nodes_[k].next) earliest = std::min(earliest, nodes_[k].key);
     if (std::isfinite(earliest)) start_ = earliest;
     current_ = 0;
     currentSorted_ = false;
     for (std::int32_t k = list; k != kNone;) {
-        std::int32_t following = next_[k];
-        link(std::uint32_t(k), bucketOf(key_[k]));
+        std::int32_t following = nodes_[k].next;
+        link(std::uint32_t(k), bucketOf(nodes_[k].key));
         k = following;
     }
 }
@@ -111,7 +109,7 @@ std::uint32_t EventQueue::top() {
             // Only entries at +infinity remain (e.g. velocity-only scenes): cached like any top; update()
             // drops the cache as soon as a finite entry arrives.
             std::int32_t best = head_[nBuckets_];
-            for (std::int32_t k = next_[best]; k != kNone; k = next_[k])
+            for (std::int32_t k = nodes_[best].next; k != kNone; k = nodes_[k].next)
                 if (before(std::uint32_t(k), std::uint32_t(best))) best = k;
             cachedTop_ = best;
             return std::uint32_t(best);
@@ -120,7 +118,7 @@ std::uint32_t EventQueue::top() {
     std::int32_t best = head_[current_];
     if (!currentSorted_) {
         std::uint32_t length = 1;
-        for (std::int32_t k = next_[best]; k != kNone; k = next_[k], ++length)
+        for (std::int32_t k = nodes_[best].next; k != kNone; k = nodes_[k].next, ++length)
             if (before(std::uint32_t(k), std::uint32_t(best))) best = k;
         if (length > 32) sortCurrent();  // the head is then `best`
     }
@@ -130,16 +128,16 @@ std::uint32_t EventQueue::top() {
 
 void EventQueue::sortCurrent() {
     scratch_.clear();
-    for (std::int32_t k = head_[current_]; k != kNone; k = next_[k]) scratch_.push_back(k);
+    for (std::int32_t k = head_[current_]; k != kNone; k = nodes_[k].next) scratch_.push_back(k);
     std::sort(scratch_.begin(), scratch_.end(),
               [this](std::int32_t a, std::int32_t b) { return before(std::uint32_t(a), std::uint32_t(b)); });
     std::int32_t previous = kNone;
     for (std::int32_t k : scratch_) {
-        prev_[k] = previous;
-        if (previous != kNone) next_[previous] = k;
+        nodes_[k].prev = previous;
+        if (previous != kNone) nodes_[previous].next = k;
         previous = k;
     }
-    next_[previous] = kNone;
+    nodes_[previous].next = kNone;
     head_[current_] = scratch_.front();
     currentSorted_ = true;
 }

@@ -81,11 +81,13 @@ void Scheduler::exportEvents() { sys_.pendingEvents = events_; }
 
 void Scheduler::predict(std::uint32_t i) {
     if (streams_) sys_.particles[i].streamTo(sys_.now);
+    // Candidates first: a neighbourhood may prefetch the partners' records, which then arrive while the
+    // particle's own next event is computed.
+    candidates_.clear();
+    sys_.neighbourhood->gather(i, sys_.now, candidates_);
     std::uint32_t data = 0;
     const double crossing = sys_.neighbourhood->nextEvent(i, sys_.now, data);
-    candidates_.clear();
     candidates_.horizon = crossing;  // a pair event must be no later than the crossing to be scheduled
-    sys_.neighbourhood->gather(i, sys_.now, candidates_);
     const PairEvent pair = sys_.interaction->predict(i, candidates_, sys_.now);
     PendingEvent& e = events_[i];
     if (pair.time <= crossing && std::isfinite(pair.time))

@@ -25,8 +25,14 @@
 #include "ricochet/text_util.hpp"
 
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <sstream>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define RICOCHET_AVX512_PREDICTION 1
+#endif
 
 namespace ricochet {
 
@@ -44,14 +50,17 @@ public:
                          "many consecutive collisions each within collapse_window mean free times of the previous; "
                          "0 = no detection. Inelastic runs only", 0, 1e9)
                 .real("collapse_window", "1e-7", "",
-                      "time window of collapse detection, as a fraction of the mean free time", 0, 1);
+                      "time window of collapse detection, as a fraction of the mean free time", 0, 1)
+                .boolean("simd", "true",
+                         "predict 8 pairs at a time with AVX-512 where the processor has it (false: one at a time); "
+                         "both give the same bits");
         return schema;
     }
 
     HardSphere(const Config& config, System& system)
         : sys_(system), alpha_(config.real("alpha")), tc_(config.real("tc")),
           collapseCollisions_(std::uint64_t(config.integer("collapse_collisions"))),
-          collapseWindow_(config.real("collapse_window")) {
+          collapseWindow_(config.real("collapse_window")), simd_(config.boolean("simd")) {
         const std::size_t n = sys_.species.size();
         sigma2_.resize(n * n);
         for (std::size_t a = 0; a < n; ++a)
@@ -60,6 +69,9 @@ public:
                 sigma2_[a * n + b] = s * s;
             }
         monodisperse_ = n == 1;
+#ifdef RICOCHET_AVX512_PREDICTION
+        vectorised_ = simd_ && processorHasAvx512();
+#endif
         elastic_ = alpha_ == 1;
         tracking_ = !elastic_ && (tc_ > 0 || collapseCollisions_ > 0);
         if (tracking_) {
@@ -75,6 +87,7 @@ public:
         out.set("tc", tc_);
         out.set("collapse_collisions", (long long)collapseCollisions_);
         out.set("collapse_window", collapseWindow_);
+        out.set("simd", simd_);
         if (tracking_ && history_.size() == sys_.size()) out.element().add("LastCollisions", historyRows());
     }
     double range() const override { return sys_.maxDiameter(); }
@@ -83,7 +96,11 @@ public:
     }
 
     PairEvent predict(std::uint32_t i, const Candidates& c, double now) const override {
-        return monodisperse_ ? predictImpl<true>(i, c, now) : predictImpl<false>(i, c, now);
+#ifdef RICOCHET_AVX512_PREDICTION
+        if (vectorised_ && c.packed && monodisperse_) return predictPackedAvx512(i, c, now);
+#endif
+        if (c.packed) return monodisperse_ ? predictImpl<true, true>(i, c, now) : predictImpl<false, true>(i, c, now);
+        return monodisperse_ ? predictImpl<true, false>(i, c, now) : predictImpl<false, false>(i, c, now);
     }
 
     bool collide(std::uint32_t i, std::uint32_t j, double now, CollisionRecord& rec) override {
@@ -238,7 +255,7 @@ private:
         return rv * rv > kResolution * kResolution * r2 * speed2;
     }
 
-    template <bool Monodisperse>
+    template <bool Monodisperse, bool Packed>
     PairEvent predictImpl(std::uint32_t i, const Candidates& c, double now) const {
         const Particle* particles = sys_.particles.data();
         const Particle& pi = particles[i];
@@ -248,8 +265,8 @@ private:
         const double* sigma2Row = sigma2_.data() + (Monodisperse ? 0 : pi.species * nSpecies);
         // Only events up to the horizon are wanted: start from it, with no partner.
         PairEvent best{c.horizon, UINT32_MAX};
-        const std::size_t n = c.ids.size();
-        const std::uint32_t* ids = c.ids.data();
+        const std::size_t n = c.size();
+        const std::uint32_t* ids = Packed ? c.packed : c.ids.data();
         const std::uint8_t* images = c.images.data();
         // Scalar form of the Eigen expressions used by collide(), term for term and in the same order
         // ((x + y) + z for dot products; r + v * (now - t) for positions), so both round identically and
@@ -257,14 +274,14 @@ private:
         const double rx = pi.r.x(), ry = pi.r.y(), rz = pi.r.z();
         const double vx = pi.v.x(), vy = pi.v.y(), vz = pi.v.z();
         for (std::size_t k = 0; k < n; ++k) {
-            const std::uint32_t j = ids[k];
+            const std::uint32_t j = Packed ? Candidates::idOf(ids[k]) : ids[k];
             const Particle& pj = particles[j];
             const double tau = now - pj.t;
             double dx = rx - (pj.r.x() + pj.v.x() * tau);
             double dy = ry - (pj.r.y() + pj.v.y() * tau);
             double dz = rz - (pj.r.z() + pj.v.z() * tau);
             double ux = vx - pj.v.x(), uy = vy - pj.v.y(), uz = vz - pj.v.z();
-            const std::uint8_t image = images[k];
+            const std::uint8_t image = Packed ? Candidates::imageOf(ids[k]) : images[k];
             if (image != ImageCode::kPrimary) {
                 Vec3 dr(dx, dy, dz), dv(ux, uy, uz);
                 box.applyImage(dr, dv, ImageCode::nx(image), ImageCode::ny(image), ImageCode::nz(image), offset);
@@ -296,12 +313,124 @@ private:
         return best.partner == UINT32_MAX ? PairEvent{} : best;
     }
 
+#ifdef RICOCHET_AVX512_PREDICTION
+    static_assert(offsetof(Particle, r) == 0 && offsetof(Particle, v) == 3 * sizeof(double) &&
+                      offsetof(Particle, t) == 6 * sizeof(double) && sizeof(Particle) == 8 * sizeof(double),
+                  "predictPackedAvx512 gathers r, v and t as doubles 0-6 of each 64-byte particle record");
+    static bool processorHasAvx512() { return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"); }
+
+    /// predictImpl<true, true> for 8 candidates at a time: the same operations in the same order on each lane
+    /// (no fused multiply-add: -ffp-contract=off), so every candidate's time has the same bits as on the
+    /// scalar path. It drops no candidate early (the scalar loop skips a pair whose lower bound already
+    /// exceeds the best time by a relative 1e-12), which could only matter for two times equal to the last
+    /// bit with the later-skipped one having the lower id: the minimum over (time, id) is otherwise the same.
+    __attribute__((target("avx512f,avx512vl"))) PairEvent predictPackedAvx512(std::uint32_t i, const Candidates& c, double now) const {
+        const Particle* particles = sys_.particles.data();
+        const Particle& pi = particles[i];
+        const Boundary& box = *sys_.boundary;
+        const double* base = reinterpret_cast<const double*>(particles);
+        const __m512d offset = _mm512_set1_pd(box.slidingVelocity() != 0 ? box.offset(now) : 0.0);
+        const __m512d Lx = _mm512_set1_pd(box.length().x()), Ly = _mm512_set1_pd(box.length().y()),
+                      Lz = _mm512_set1_pd(box.length().z()), slide = _mm512_set1_pd(box.slidingVelocity());
+        const __m512d rx = _mm512_set1_pd(pi.r.x()), ry = _mm512_set1_pd(pi.r.y()), rz = _mm512_set1_pd(pi.r.z());
+        const __m512d vx = _mm512_set1_pd(pi.v.x()), vy = _mm512_set1_pd(pi.v.y()), vz = _mm512_set1_pd(pi.v.z());
+        const __m512d vNow = _mm512_set1_pd(now), sigma2 = _mm512_set1_pd(sigma2_[0]), zero = _mm512_setzero_pd();
+        const double speedI2 = (pi.v.x() * pi.v.x() + pi.v.y() * pi.v.y()) + pi.v.z() * pi.v.z();
+        const __m512d resolution = _mm512_set1_pd(kResolution * kResolution);
+        const __m256i imageMask = _mm256_set1_epi32(int(Candidates::kImageMask));
+        const __m256i primary = _mm256_set1_epi32(ImageCode::kPrimary);
+        const ImageShifts& shifts = imageShifts();
+        PairEvent best{c.horizon, UINT32_MAX};
+        alignas(64) double times[8];
+        alignas(32) std::uint32_t partners[8];
+        for (std::uint32_t k = 0; k < c.packedCount; k += 8) {
+            const std::uint32_t lanes = std::min<std::uint32_t>(8, c.packedCount - k);
+            const __mmask8 live = __mmask8((1u << lanes) - 1);
+            const __m256i entries = _mm256_maskz_loadu_epi32(live, c.packed + k);
+            const __m256i j = _mm256_srli_epi32(entries, Candidates::kImageBits);
+            const __m256i image = _mm256_and_si256(entries, imageMask);
+            const __m256i slot = _mm256_slli_epi32(j, 3);  // 8 doubles per particle record
+#define RICOCHET_FIELD(f) _mm512_mask_i32gather_pd(zero, live, slot, base + (f), 8)
+            const __m512d px = RICOCHET_FIELD(0), py = RICOCHET_FIELD(1), pz = RICOCHET_FIELD(2);
+            const __m512d qx = RICOCHET_FIELD(3), qy = RICOCHET_FIELD(4), qz = RICOCHET_FIELD(5);
+            const __m512d tau = _mm512_sub_pd(vNow, RICOCHET_FIELD(6));
+#undef RICOCHET_FIELD
+            __m512d dx = _mm512_sub_pd(rx, _mm512_add_pd(px, _mm512_mul_pd(qx, tau)));
+            __m512d dy = _mm512_sub_pd(ry, _mm512_add_pd(py, _mm512_mul_pd(qy, tau)));
+            __m512d dz = _mm512_sub_pd(rz, _mm512_add_pd(pz, _mm512_mul_pd(qz, tau)));
+            __m512d ux = _mm512_sub_pd(vx, qx), uy = _mm512_sub_pd(vy, qy), uz = _mm512_sub_pd(vz, qz);
+            const __mmask8 imaged = _mm256_mask_cmpneq_epi32_mask(live, image, primary);
+            if (imaged) {  // as Boundary::applyImage; subtracting +0 leaves the other lanes' bits unchanged
+                const __m512d nx = _mm512_mask_i32gather_pd(zero, imaged, image, shifts.nx, 8);
+                const __m512d ny = _mm512_mask_i32gather_pd(zero, imaged, image, shifts.ny, 8);
+                const __m512d nz = _mm512_mask_i32gather_pd(zero, imaged, image, shifts.nz, 8);
+                dx = _mm512_sub_pd(dx, _mm512_mul_pd(ny, offset));
+                dy = _mm512_sub_pd(dy, _mm512_mul_pd(ny, Ly));
+                ux = _mm512_sub_pd(ux, _mm512_mul_pd(ny, slide));
+                dx = _mm512_sub_pd(dx, _mm512_mul_pd(nx, Lx));
+                dz = _mm512_sub_pd(dz, _mm512_mul_pd(nz, Lz));
+            }
+            const __m512d rv = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, ux), _mm512_mul_pd(dy, uy)), _mm512_mul_pd(dz, uz));
+            const __mmask8 approaching = _mm512_mask_cmp_pd_mask(live, rv, zero, _CMP_LT_OQ);
+            if (!approaching) continue;
+            const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+            const __m512d gap = _mm512_sub_pd(r2, sigma2);
+            const __mmask8 overlapping = _mm512_mask_cmp_pd_mask(approaching, gap, zero, _CMP_LE_OQ);
+            const __mmask8 apart = approaching & ~overlapping;
+            const __m512d v2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ux, ux), _mm512_mul_pd(uy, uy)), _mm512_mul_pd(uz, uz));
+            const __m512d rvrv = _mm512_mul_pd(rv, rv);
+            const __m512d discriminant = _mm512_sub_pd(rvrv, _mm512_mul_pd(v2, gap));
+            // scalar: "if (discriminant < 0) continue", so NaN goes on (and loses every comparison below)
+            const __mmask8 meeting = apart & ~_mm512_cmp_pd_mask(discriminant, zero, _CMP_LT_OQ);
+            const __m512d dt = _mm512_div_pd(gap, _mm512_add_pd(_mm512_sub_pd(zero, rv), _mm512_maskz_sqrt_pd(meeting, discriminant)));
+            __mmask8 valid = meeting;
+            if (overlapping) {  // see resolvable(): the same products in the same order
+                const __m512d speed2 = _mm512_add_pd(
+                    _mm512_set1_pd(speedI2),
+                    _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(qx, qx), _mm512_mul_pd(qy, qy)), _mm512_mul_pd(qz, qz)));
+                const __m512d limit = _mm512_mul_pd(_mm512_mul_pd(resolution, r2), speed2);
+                valid |= _mm512_mask_cmp_pd_mask(overlapping, rvrv, limit, _CMP_GT_OQ);
+            }
+            if (!valid) continue;
+            const __m512d t = _mm512_add_pd(vNow, _mm512_mask_blend_pd(overlapping, dt, zero));
+            _mm512_store_pd(times, t);
+            _mm256_store_si256(reinterpret_cast<__m256i*>(partners), j);
+            for (unsigned m = valid; m; m &= m - 1) {
+                const int lane = __builtin_ctz(m);
+                const double tl = times[lane];
+                const std::uint32_t jl = partners[lane];
+                if (tl < best.time || (tl == best.time && jl < best.partner)) best = {tl, jl};
+            }
+        }
+        return best.partner == UINT32_MAX ? PairEvent{} : best;
+    }
+
+    /// Image code -> (nx, ny, nz) as doubles, for gathering.
+    struct ImageShifts {
+        double nx[128], ny[128], nz[128];
+    };
+    static const ImageShifts& imageShifts() {
+        static const ImageShifts table = [] {
+            ImageShifts s{};
+            for (int code = 0; code < 75; ++code) {
+                s.nx[code] = ImageCode::nx(std::uint8_t(code));
+                s.ny[code] = ImageCode::ny(std::uint8_t(code));
+                s.nz[code] = ImageCode::nz(std::uint8_t(code));
+            }
+            return s;
+        }();
+        return table;
+    }
+#endif
+
     System& sys_;
     double alpha_;
     double tc_;
     std::uint64_t collapseCollisions_;
     double collapseWindow_;
     std::vector<double> sigma2_;
+    bool simd_;
+    bool vectorised_ = false;  ///< predictions through predictPackedAvx512
     bool monodisperse_ = true;
     bool elastic_ = true;
     bool tracking_ = false;  ///< inelastic, with TC or collapse detection: history_ is kept

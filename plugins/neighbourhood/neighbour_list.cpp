@@ -68,11 +68,10 @@ public:
         const std::uint32_t* entries = entries_.data() + std::size_t(i) * capacity_;
         const Particle* particles = sys_.particles.data();
         if (sliding_ && inBoundaryRow(i)) return gatherAcrossSliding(i, now, out);
-        for (std::uint32_t k = 0; k < n; ++k) {
-            const std::uint32_t j = entries[k] >> kImageBits;
-            __builtin_prefetch(particles + j);
-            out.add(j, std::uint8_t(entries[k] & kImageMask));
-        }
+        // The list is handed over as it is; the partners' records are fetched while the rest of the
+        // prediction (the particle's own next event) is computed.
+        for (std::uint32_t k = 0; k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(entries[k]));
+        out.view(entries, n);
     }
 
     double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {
@@ -98,15 +97,16 @@ public:
         Particle& p = sys_.particles[i];
         p.streamTo(now);
         if (data != kRebuild) sys_.boundary->wrap(p, int(data / 2), data % 2 ? 1 : -1, now);
-        unlinkFromPartners(i);
+        const std::uint32_t* list = entries_.data() + std::size_t(i) * capacity_;
+        previous_.assign(list, list + length_[i]);
+        length_[i] = 0;
         moveCentre(i, p.r);
         rebuilt_[i] = ++lastRebuild_;
         window_[i] = sliding_ ? currentWindow(now) : 0;
         forEachNearbyCentre(i, [&](std::uint32_t j, std::uint8_t image, double r2) {
-            if (!(r2 < cutoff2_)) return;
-            append(i, j, image);
-            append(j, i, mirrored(image));
+            if (r2 < cutoff2_) append(i, j, image);
         });
+        updatePartners(i);
         return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
     }
 
@@ -146,11 +146,10 @@ private:
     static constexpr std::uint32_t kRebuild = 6;
     /// A list entry packs the neighbour's id and its image code (< 75) in one word: compact lists matter more
     /// than the 2^25 particles this allows.
-    static constexpr int kImageBits = 7;
-    static constexpr std::uint32_t kImageMask = (1u << kImageBits) - 1;
-    static constexpr std::size_t kMaxParticles = std::size_t(1) << (32 - kImageBits);
+    static constexpr int kImageBits = Candidates::kImageBits;
+    static constexpr std::size_t kMaxParticles = Candidates::kMaxPackedId;
     static constexpr std::uint32_t kSpare = 8;
-    static std::uint32_t entry(std::uint32_t j, std::uint8_t image) { return (j << kImageBits) | image; }
+    static std::uint32_t entry(std::uint32_t j, std::uint8_t image) { return Candidates::pack(j, image); }
 
     struct Saved {
         Vec3 centre;
@@ -199,7 +198,7 @@ private:
         const double offset = sys_.boundary->offset(now), Lx = sys_.boundary->length().x();
         for (std::uint32_t k = 0; k < length_[i]; ++k) {
             const std::uint32_t j = entries[k] >> kImageBits;
-            std::uint8_t image = std::uint8_t(entries[k] & kImageMask);
+            std::uint8_t image = Candidates::imageOf(entries[k]);
             const int ny = ImageCode::ny(image);
             if (ny != 0) {
                 const int nx = int(std::rint((centre_[i].x() - centre_[j].x() - ny * offset) / Lx));
@@ -357,20 +356,42 @@ private:
         return std::min(std::fabs(a), std::fabs(b));
     }
 
-    /// Removes i from the lists of its neighbours and empties its own.
-    void unlinkFromPartners(std::uint32_t i) {
-        const std::uint32_t* entries = entries_.data() + std::size_t(i) * capacity_;
-        for (std::uint32_t k = 0; k < length_[i]; ++k) {
-            const std::uint32_t j = entries[k] >> kImageBits;
-            std::uint32_t* list = entries_.data() + std::size_t(j) * capacity_;
-            const std::uint32_t last = --length_[j];
-            for (std::uint32_t s = 0; s <= last; ++s)
-                if (list[s] >> kImageBits == i) {
-                    list[s] = list[last];
-                    break;
-                }
+    /// After i's list was rebuilt (its old one is in previous_), brings its partners' lists in line: most
+    /// partners stay (a particle moves shell/2 between rebuilds), so only those that left or arrived, or whose
+    /// image changed, are touched. Entry order within a list is irrelevant (a prediction is a minimum).
+    void updatePartners(std::uint32_t i) {
+        const std::uint32_t* now = entries_.data() + std::size_t(i) * capacity_;
+        const std::uint32_t n = length_[i];
+        matched_.assign(n, 0);
+        for (std::uint32_t old : previous_) {
+            const std::uint32_t j = Candidates::idOf(old);
+            std::uint32_t k = 0;
+            while (k < n && Candidates::idOf(now[k]) != j) ++k;
+            if (k == n) {
+                removeEntry(j, i);
+                continue;
+            }
+            matched_[k] = 1;
+            if (now[k] != old) replaceEntry(j, i, mirrored(Candidates::imageOf(now[k])));
         }
-        length_[i] = 0;
+        for (std::uint32_t k = 0; k < n; ++k) {
+            if (matched_[k]) continue;
+            const std::uint32_t e = entries_[std::size_t(i) * capacity_ + k];  // append() may move the lists
+            append(Candidates::idOf(e), i, mirrored(Candidates::imageOf(e)));
+        }
+    }
+
+    std::uint32_t* findEntry(std::uint32_t owner, std::uint32_t j) {
+        std::uint32_t* list = entries_.data() + std::size_t(owner) * capacity_;
+        for (std::uint32_t s = 0; s < length_[owner]; ++s)
+            if (Candidates::idOf(list[s]) == j) return list + s;
+        return nullptr;
+    }
+    void removeEntry(std::uint32_t owner, std::uint32_t j) {
+        if (std::uint32_t* e = findEntry(owner, j)) *e = entries_[std::size_t(owner) * capacity_ + --length_[owner]];
+    }
+    void replaceEntry(std::uint32_t owner, std::uint32_t j, std::uint8_t image) {
+        if (std::uint32_t* e = findEntry(owner, j)) *e = entry(j, image);
     }
 
     void append(std::uint32_t i, std::uint32_t j, std::uint8_t image) {
@@ -416,6 +437,8 @@ private:
     // Lists: particle i's neighbours are entries_[i * capacity_ + k], k < length_[i] (id and image packed).
     std::uint32_t capacity_ = 0;
     std::vector<std::uint32_t> length_, entries_;
+    std::vector<std::uint32_t> previous_;  ///< scratch of execute(): the list before the rebuild
+    std::vector<std::uint8_t> matched_;    ///< scratch of updatePartners()
 };
 
 RICOCHET_REGISTER_PLUGIN(Neighbourhood, NeighbourList)

@@ -21,7 +21,7 @@ public:
     std::uint32_t size() const { return count_; }
     /// Id with the earliest (time, id); the queue must not be empty.
     std::uint32_t top();
-    double time(std::uint32_t id) const { return key_[id]; }
+    double time(std::uint32_t id) const { return nodes_[id].key; }
     double width() const { return width_; }
     std::uint32_t buckets() const { return nBuckets_; }
 
@@ -33,12 +33,17 @@ private:
     void advanceWindow();
     void sortCurrent();
     bool before(std::uint32_t a, std::uint32_t b) const {
-        return key_[a] < key_[b] || (key_[a] == key_[b] && a < b);
+        const double ka = nodes_[a].key, kb = nodes_[b].key;
+        return ka < kb || (ka == kb && a < b);
     }
 
-    std::vector<double> key_;
-    std::vector<std::int32_t> next_, prev_;
-    std::vector<std::uint32_t> bucket_;  ///< bucket of each id, or kAbsent
+    /// Everything about one id in one place: an update touches one cache line, not four.
+    struct Node {
+        double key;
+        std::int32_t next, prev;
+        std::uint32_t bucket;  ///< or kAbsent
+    };
+    std::vector<Node> nodes_;
     std::vector<std::int32_t> head_;     ///< nBuckets_ + 1 lists; the last is the overflow
     double start_ = 0, width_ = 1, invWidth_ = 1;
     std::uint32_t nBuckets_ = 1, current_ = 0, count_ = 0;

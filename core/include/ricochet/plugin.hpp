@@ -5,6 +5,7 @@
 #include "ricochet/particle.hpp"
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -117,22 +118,41 @@ struct ImageCode {
     static int nz(std::uint8_t c) { return c / 15 - 1; }
 };
 
-/// What a neighbourhood hands the interaction for one prediction: partner ids and the image of each.
-/// Reused between predictions so the hot path does not allocate.
+/// What a neighbourhood hands the interaction for one prediction: partner ids and the image of each, in one
+/// of two forms. A neighbourhood that keeps per-particle lists points `packed` at its own list (no copy:
+/// entries are Candidates::pack(id, image), which limits such lists to 2^25 particles); one that gathers
+/// from cells fills `ids` and `images`. Reused between predictions so the hot path does not allocate.
 struct Candidates {
+    static constexpr int kImageBits = 7;  ///< image codes are < 75
+    static constexpr std::uint32_t kImageMask = (1u << kImageBits) - 1;
+    static constexpr std::size_t kMaxPackedId = std::size_t(1) << (32 - kImageBits);
+    static std::uint32_t pack(std::uint32_t id, std::uint8_t image) { return (id << kImageBits) | image; }
+    static std::uint32_t idOf(std::uint32_t entry) { return entry >> kImageBits; }
+    static std::uint8_t imageOf(std::uint32_t entry) { return std::uint8_t(entry & kImageMask); }
+
     std::vector<std::uint32_t> ids;
     std::vector<std::uint8_t> images;
+    const std::uint32_t* packed = nullptr;  ///< if set: the candidates are packed[0 .. packedCount)
+    std::uint32_t packedCount = 0;
     /// Pair events later than this are not wanted (the particle has an earlier event of its own, e.g. a cell
     /// crossing): an interaction may skip candidates that cannot collide by then. Set by the scheduler.
     double horizon = INFINITY;
     void clear() {
         ids.clear();
         images.clear();
+        packed = nullptr;
+        packedCount = 0;
     }
     void add(std::uint32_t id, std::uint8_t image) {
         ids.push_back(id);
         images.push_back(image);
     }
+    /// Points at a list of packed entries owned by the neighbourhood (valid until it next changes).
+    void view(const std::uint32_t* entries, std::uint32_t count) {
+        packed = entries;
+        packedCount = count;
+    }
+    std::size_t size() const { return packed ? packedCount : ids.size(); }
 };
 
 struct PairEvent {
