@@ -23,16 +23,13 @@
 #include "ricochet/scheduler.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
+#include "../simd_support.hpp"
 
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
-
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#define RICOCHET_AVX512_PREDICTION 1
-#endif
 
 namespace ricochet {
 
@@ -69,9 +66,7 @@ public:
                 sigma2_[a * n + b] = s * s;
             }
         monodisperse_ = n == 1;
-#ifdef RICOCHET_AVX512_PREDICTION
         vectorised_ = simd_ && processorHasAvx512();
-#endif
         elastic_ = alpha_ == 1;
         tracking_ = !elastic_ && (tc_ > 0 || collapseCollisions_ > 0);
         if (tracking_) {
@@ -96,8 +91,8 @@ public:
     }
 
     PairEvent predict(std::uint32_t i, const Candidates& c, double now) const override {
-#ifdef RICOCHET_AVX512_PREDICTION
-        if (vectorised_ && c.packed && monodisperse_) return predictPackedAvx512(i, c, now);
+#ifdef RICOCHET_AVX512
+        if (vectorised_ && monodisperse_) return c.packed ? predictAvx512<true>(i, c, now) : predictAvx512<false>(i, c, now);
 #endif
         if (c.packed) return monodisperse_ ? predictImpl<true, true>(i, c, now) : predictImpl<false, true>(i, c, now);
         return monodisperse_ ? predictImpl<true, false>(i, c, now) : predictImpl<false, false>(i, c, now);
@@ -313,18 +308,18 @@ private:
         return best.partner == UINT32_MAX ? PairEvent{} : best;
     }
 
-#ifdef RICOCHET_AVX512_PREDICTION
+#ifdef RICOCHET_AVX512
     static_assert(offsetof(Particle, r) == 0 && offsetof(Particle, v) == 3 * sizeof(double) &&
                       offsetof(Particle, t) == 6 * sizeof(double) && sizeof(Particle) == 8 * sizeof(double),
-                  "predictPackedAvx512 gathers r, v and t as doubles 0-6 of each 64-byte particle record");
-    static bool processorHasAvx512() { return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"); }
+                  "predictAvx512 gathers r, v and t as doubles 0-6 of each 64-byte particle record");
 
-    /// predictImpl<true, true> for 8 candidates at a time: the same operations in the same order on each lane
+    /// predictImpl<true, Packed> for 8 candidates at a time: the same operations in the same order on each lane
     /// (no fused multiply-add: -ffp-contract=off), so every candidate's time has the same bits as on the
     /// scalar path. It drops no candidate early (the scalar loop skips a pair whose lower bound already
     /// exceeds the best time by a relative 1e-12), which could only matter for two times equal to the last
     /// bit with the later-skipped one having the lower id: the minimum over (time, id) is otherwise the same.
-    __attribute__((target("avx512f,avx512vl"))) PairEvent predictPackedAvx512(std::uint32_t i, const Candidates& c, double now) const {
+    template <bool Packed>
+    RICOCHET_AVX512_TARGET PairEvent predictAvx512(std::uint32_t i, const Candidates& c, double now) const {
         const Particle* particles = sys_.particles.data();
         const Particle& pi = particles[i];
         const Boundary& box = *sys_.boundary;
@@ -343,12 +338,21 @@ private:
         PairEvent best{c.horizon, UINT32_MAX};
         alignas(64) double times[8];
         alignas(32) std::uint32_t partners[8];
-        for (std::uint32_t k = 0; k < c.packedCount; k += 8) {
-            const std::uint32_t lanes = std::min<std::uint32_t>(8, c.packedCount - k);
+        const std::uint32_t n = std::uint32_t(c.size());
+        for (std::uint32_t k = 0; k < n; k += 8) {
+            const std::uint32_t lanes = std::min<std::uint32_t>(8, n - k);
             const __mmask8 live = __mmask8((1u << lanes) - 1);
-            const __m256i entries = _mm256_maskz_loadu_epi32(live, c.packed + k);
-            const __m256i j = _mm256_srli_epi32(entries, Candidates::kImageBits);
-            const __m256i image = _mm256_and_si256(entries, imageMask);
+            __m256i j, image;
+            if constexpr (Packed) {
+                const __m256i entries = _mm256_maskz_loadu_epi32(live, c.packed + k);
+                j = _mm256_srli_epi32(entries, Candidates::kImageBits);
+                image = _mm256_and_si256(entries, imageMask);
+            } else {
+                j = _mm256_maskz_loadu_epi32(live, c.ids.data() + k);
+                std::uint64_t codes = 0;  // 8 image bytes, without reading past the end of the vector
+                std::memcpy(&codes, c.images.data() + k, lanes);
+                image = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(std::int64_t(codes)));
+            }
             const __m256i slot = _mm256_slli_epi32(j, 3);  // 8 doubles per particle record
 #define RICOCHET_FIELD(f) _mm512_mask_i32gather_pd(zero, live, slot, base + (f), 8)
             const __m512d px = RICOCHET_FIELD(0), py = RICOCHET_FIELD(1), pz = RICOCHET_FIELD(2);

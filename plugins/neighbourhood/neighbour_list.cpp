@@ -13,6 +13,7 @@
 // rebuilt last (inside the box the criterion is symmetric to the last bit). Each particle's centre, the
 // sequence number of its last rebuild and its offset window are saved, and the lists are made from them.
 #include "cell_grid.hpp"
+#include "../simd_support.hpp"
 #include "ricochet/registry.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
@@ -21,6 +22,7 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
+#include <type_traits>
 
 namespace ricochet {
 
@@ -37,15 +39,21 @@ public:
                 .integer("window", "2",
                          "sheared boxes: cells of sigma_max + shell that the offset may move before a particle next to "
                          "the sliding boundary rebuilds its list (wider: fewer rebuilds, longer lists there)",
-                         2, 64);
+                         2, 64)
+                .boolean("simd", "true",
+                         "scan centres 8 at a time with AVX-512 where the processor has it when a list is rebuilt "
+                         "(false: one at a time); both make the same lists");
         return schema;
     }
 
     NeighbourList(const Config& config, System& system)
-        : sys_(system), shell_(config.real("shell")), windowCells_(int(config.integer("window"))) {}
+        : sys_(system), shell_(config.real("shell")), windowCells_(int(config.integer("window"))),
+          simd_(config.boolean("simd")), vectorised_(simd_ && processorHasAvx512()) {}
 
     const PluginSchema& schema() const override { return describe(); }
-    void save(ConfigWriter& out) const override { out.set("shell", shell_).set("window", (long long)windowCells_); }
+    void save(ConfigWriter& out) const override {
+        out.set("shell", shell_).set("window", (long long)windowCells_).set("simd", simd_);
+    }
 
     void build() override {
         if (sys_.size() > kMaxParticles)
@@ -103,9 +111,7 @@ public:
         moveCentre(i, p.r);
         rebuilt_[i] = ++lastRebuild_;
         window_[i] = sliding_ ? currentWindow(now) : 0;
-        forEachNearbyCentre(i, [&](std::uint32_t j, std::uint8_t image, double r2) {
-            if (r2 < cutoff2_) append(i, j, image);
-        });
+        forEachNearbyCentre(i, AppendWithinCutoff{*this, i});
         updatePartners(i);
         return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
     }
@@ -328,8 +334,21 @@ private:
         }
     }
 
+    /// The visit of a rebuild: i's list gets every centre within the cutoff.
+    struct AppendWithinCutoff {
+        NeighbourList& list;
+        std::uint32_t i;
+        void operator()(std::uint32_t j, std::uint8_t image, double r2) const {
+            if (r2 < list.cutoff2_) list.append(i, j, image);
+        }
+    };
+
     template <class Visit>
     void visitCell(std::uint32_t i, int cell, int nx, int ny, int nz, Visit& visit) const {
+#ifdef RICOCHET_AVX512
+        if constexpr (std::is_same_v<std::decay_t<Visit>, AppendWithinCutoff>)
+            if (vectorised_ && !(sliding_ && ny)) return appendWithinAvx512(visit, cell, nx, ny, nz);
+#endif
         const std::uint32_t* block = grid_.block(std::size_t(cell));
         const std::uint8_t image = ImageCode::pack(nx, ny, nz);
         const Vec3& ci = centre_[i];
@@ -346,6 +365,41 @@ private:
             visit(j, image, (ex * ex + ey * ey) + ez * ez);
         }
     }
+
+#ifdef RICOCHET_AVX512
+    /// visitCell with AppendWithinCutoff, 8 centres at a time: the same differences, image shifts (subtracting
+    /// +0 where visitCell subtracts nothing) and sums, so the same pairs are listed, in the same order.
+    RICOCHET_AVX512_TARGET void appendWithinAvx512(const AppendWithinCutoff& visit, int cell, int nx, int ny, int nz) const {
+        const std::uint32_t i = visit.i;
+        const std::uint32_t* block = grid_.block(std::size_t(cell));
+        const std::uint32_t count = block[0];
+        const std::uint8_t image = ImageCode::pack(nx, ny, nz);
+        const Vec3& ci = centre_[i];
+        const Vec3& L = sys_.boundary->length();
+        const double* base = centre_.data()->data();
+        const __m512d cx = _mm512_set1_pd(ci.x()), cy = _mm512_set1_pd(ci.y()), cz = _mm512_set1_pd(ci.z());
+        const __m512d sx = _mm512_set1_pd(nx ? nx * L.x() : 0.0), sy = _mm512_set1_pd(ny ? ny * L.y() : 0.0),
+                      sz = _mm512_set1_pd(nz ? nz * L.z() : 0.0);
+        const __m512d cutoff2 = _mm512_set1_pd(cutoff2_), zero = _mm512_setzero_pd();
+        const __m256i self = _mm256_set1_epi32(int(i));
+        alignas(32) std::uint32_t ids[8];
+        for (std::uint32_t k = 0; k < count; k += 8) {
+            const std::uint32_t lanes = std::min<std::uint32_t>(8, count - k);
+            const __mmask8 loaded = __mmask8((1u << lanes) - 1);
+            const __m256i j = _mm256_maskz_loadu_epi32(loaded, block + 1 + k);
+            const __mmask8 live = _mm256_mask_cmpneq_epi32_mask(loaded, j, self);
+            const __m256i slot = _mm256_add_epi32(_mm256_slli_epi32(j, 1), j);  // 3 doubles per centre
+            const __m512d ex = _mm512_sub_pd(_mm512_sub_pd(cx, _mm512_mask_i32gather_pd(zero, live, slot, base, 8)), sx);
+            const __m512d ey = _mm512_sub_pd(_mm512_sub_pd(cy, _mm512_mask_i32gather_pd(zero, live, slot, base + 1, 8)), sy);
+            const __m512d ez = _mm512_sub_pd(_mm512_sub_pd(cz, _mm512_mask_i32gather_pd(zero, live, slot, base + 2, 8)), sz);
+            const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ex, ex), _mm512_mul_pd(ey, ey)), _mm512_mul_pd(ez, ez));
+            const __mmask8 near = _mm512_mask_cmp_pd_mask(live, r2, cutoff2, _CMP_LT_OQ);
+            if (!near) continue;
+            _mm256_store_si256(reinterpret_cast<__m256i*>(ids), j);
+            for (unsigned m = near; m; m &= m - 1) visit.list.append(i, ids[__builtin_ctz(m)], image);
+        }
+    }
+#endif
 
     /// x separation ex - ny * offset closest to zero for offsets in i's window (with a margin for rounding).
     double nearestOverWindow(std::uint32_t i, double ex, int ny) const {
@@ -423,6 +477,7 @@ private:
     /// Offset window of a boundary-row particle, in grid cells. At least 2, so that a window that starts a
     /// rounding error early still lasts a cell: no rebuild loops at one instant.
     int windowCells_;
+    bool simd_, vectorised_;  ///< simd: the parameter; vectorised: and the processor has AVX-512
     double cutoff2_ = 0, exitRadius2_ = 0, windowMargin_ = 0;
     bool sliding_ = false;
     // Per particle (saved): the centre of its bounding sphere, the sequence number of its last rebuild, and

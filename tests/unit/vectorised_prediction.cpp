@@ -1,5 +1,6 @@
-// HardSphere's AVX-512 prediction (simd = true, the default, where the processor has it) gives the same
-// trajectory to the last bit as the scalar one (simd = false): periodic images, Lees-Edwards, inelastic.
+// The AVX-512 hot loops (HardSphere predictions and NeighbourList rebuilds; simd = true, the default, where
+// the processor has it) give the same trajectory to the last bit as the scalar ones (simd = false):
+// periodic images, Lees-Edwards, inelastic; with the lists' packed candidates and CellList's gathered ones.
 #include "generate.hpp"
 #include "ricochet/scheduler.hpp"
 #include "test_support.hpp"
@@ -13,17 +14,17 @@ using namespace ricochet;
 
 namespace {
 
-std::unique_ptr<System> make(const LatticeSpec& spec, const std::string& interaction) {
+std::unique_ptr<System> make(const LatticeSpec& spec, const std::string& interaction, const std::string& lists) {
     auto sys = makeLatticeState(spec);
     addPluginSpec(*sys, "Interaction", interaction);
-    addPluginSpec(*sys, "Neighbourhood", "NeighbourList");
+    addPluginSpec(*sys, "Neighbourhood", lists);
     return sys;
 }
 
 /// Runs the same start with both prediction paths; every particle must agree bit for bit.
-void sameBits(const LatticeSpec& spec, const std::string& alpha, std::uint64_t collisions) {
-    auto vectorised = make(spec, "HardSphere:alpha=" + alpha);
-    auto scalar = make(spec, "HardSphere:alpha=" + alpha + ",simd=false");
+void sameBits(const LatticeSpec& spec, const std::string& alpha, std::uint64_t collisions, bool lists) {
+    auto vectorised = make(spec, "HardSphere:alpha=" + alpha, lists ? "NeighbourList" : "CellList");
+    auto scalar = make(spec, "HardSphere:alpha=" + alpha + ",simd=false", lists ? "NeighbourList:simd=false" : "CellList");
     for (System* sys : {vectorised.get(), scalar.get()}) Scheduler(*sys).run(test::collisions(collisions));
     BOOST_REQUIRE_EQUAL(vectorised->size(), scalar->size());
     BOOST_TEST(vectorised->collisions == scalar->collisions);
@@ -49,7 +50,8 @@ BOOST_AUTO_TEST_CASE(periodic_dense_small_box_same_bits) {
     spec.cells = {5, 5, 5};  // N = 500, L = 8.2: a quarter of the candidates are images
     spec.density = 0.9;
     spec.seed = 11;
-    sameBits(spec, "1", 60000);
+    sameBits(spec, "1", 60000, true);
+    sameBits(spec, "1", 60000, false);
 }
 
 BOOST_AUTO_TEST_CASE(sheared_inelastic_same_bits) {
@@ -59,5 +61,6 @@ BOOST_AUTO_TEST_CASE(sheared_inelastic_same_bits) {
     spec.alpha = 0.7;
     spec.shearRate = 1;
     spec.seed = 12;
-    sameBits(spec, "0.7", 60000);
+    sameBits(spec, "0.7", 60000, true);
+    sameBits(spec, "0.7", 60000, false);
 }
