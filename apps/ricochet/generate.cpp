@@ -18,9 +18,13 @@ void addPlugin(System& system, const std::string& kind, const std::string& type,
 }
 
 std::string chooseNeighbourhood(double density, double shearRate, const Vec3& box, double maxDiameter) {
-    const double defaultShell = 0.5;  // NeighbourList's default
-    const bool roomy = box.minCoeff() >= 3 * (maxDiameter + defaultShell) * (1 + 1e-6);
-    return shearRate == 0 && density >= 0.6 && roomy ? "NeighbourList" : "CellList";
+    // Measured (doc/performance.md): lists beat cells from n = 0.6 up; a shell of 0.8 is fastest below
+    // n = 0.75 (longer free flights), NeighbourList's default of 0.6 above.
+    const bool wide = density < 0.75;
+    const double shell = wide ? 0.8 : 0.6;
+    const bool roomy = box.minCoeff() >= 3 * (maxDiameter + shell) * (1 + 1e-6);
+    if (shearRate != 0 || density < 0.6 || !roomy) return "CellList";
+    return wide ? "NeighbourList:shell=0.8" : "NeighbourList";
 }
 
 void addPluginSpec(System& system, const std::string& kind, const std::string& spec) {

@@ -33,7 +33,7 @@ public:
             PluginSchema("Neighbourhood", "NeighbourList",
                          "Neighbour lists with a shell; leaving one's shell, the box or (sheared) one's offset window "
                          "is a particle event. Fastest for dense systems (n sigma^3 >= 0.6).")
-                .real("shell", "0.5", "sigma",
+                .real("shell", "0.6", "sigma",
                       "skin added to sigma_max: particles whose centres are within sigma_max + shell are neighbours",
                       1e-6, 10)
                 .integer("window", "2",
@@ -97,7 +97,12 @@ public:
                 data = std::uint32_t(2 * a + (v > 0 ? 1 : 0));
             }
         }
-        if (sliding_ && inBoundaryRow(i)) best = std::min(best, windowEnd(i, now));  // data: kRebuild
+        if (sliding_ && inBoundaryRow(i)) {
+            // The end of the offset window is a rebuild, not a crossing: executing a face crossing's wrap
+            // before the particle reaches the face would put it outside the box.
+            const double end = windowEnd(i, now);
+            if (end < best) best = end, data = kRebuild;
+        }
         return std::max(best, now);
     }
 

@@ -117,6 +117,37 @@ BOOST_AUTO_TEST_CASE(sheared_never_overlaps_and_continues_exactly) {
     std::filesystem::remove_all(dir);
 }
 
+// Regression: when a boundary-row particle's offset window ended before its face crossing, the rebuild was
+// executed as that crossing (a wrap before the face), leaving the particle outside the box; the saved state
+// was then refused on load. Seed 8 with shell 0.6 hits it several times within 40 000 collisions.
+BOOST_AUTO_TEST_CASE(sheared_window_end_is_a_rebuild_not_a_wrap) {
+    LatticeSpec spec;
+    spec.cells = {12, 3, 3};
+    spec.density = 0.7;
+    spec.alpha = 0.7;
+    spec.shearRate = 1;
+    spec.seed = 8;
+    auto sys = makeLatticeState(spec);
+    useNeighbourList(*sys, ":shell=0.6");
+    const Vec3& L = sys->boundary->length();
+    std::size_t outside = 0;  // beyond the rounding of a wrap (the loader's tolerance), at any check
+    {
+        Scheduler scheduler(*sys);
+        for (int chunk = 0; chunk < 400; ++chunk) {
+            scheduler.run(test::collisions(100));
+            for (const Particle& p : sys->particles)
+                for (int a = 0; a < 3; ++a)
+                    if (!(p.r[a] >= -1e-9 * L[a] && p.r[a] <= L[a] * (1 + 1e-9))) ++outside;
+        }
+        scheduler.exportEvents();
+    }
+    BOOST_TEST(outside == 0u);
+    const std::string dir = test::temporaryDirectory("nl_window_end");
+    saveState(*sys, dir + "/s.xml");
+    BOOST_CHECK_NO_THROW(loadState(dir + "/s.xml"));
+    std::filesystem::remove_all(dir);
+}
+
 BOOST_AUTO_TEST_CASE(mixture_never_overlaps) {
     LatticeSpec spec;
     spec.cells = {5, 5, 5};
