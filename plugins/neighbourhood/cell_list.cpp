@@ -73,9 +73,12 @@ public:
     }
 
     void gather(std::uint32_t i, double now, Candidates& out) const override {
-        // The 27 cells around i's own, as nine runs of three cells along x. Each partner's hot record is
-        // prefetched here, so the interaction finds it in cache when it predicts.
-        const Particle* particles = sys_.particles.data();
+        // The 27 cells around i's own, as nine runs of three cells along x (across a sliding boundary: strips).
+        // The cells are listed first, then copied out through plain pointers: appending to two vectors one
+        // by one costs more than the predictions (a byte store may alias the vectors' own pointers, so every
+        // append reloads them). Each partner's record is prefetched for the interaction.
+        CellRef cells[9 * (3 + kStripSlack)];
+        int count = 0;
         int k[3];
         grid_.coords(grid_.cellOf(i), k);
         int xs[3], nxs[3];
@@ -91,21 +94,14 @@ public:
                 CellGrid::wrapIndex(y, ny, grid_.cells(1));
                 const std::size_t row = std::size_t(grid_.cells(0)) * std::size_t(y + grid_.cells(1) * z);
                 if (sliding_ && ny != 0) {
-                    gatherStrip(i, k[0], ny, nz, row, now, out);
+                    listStrip(k[0], ny, nz, row, now, cells, count);
                     continue;
                 }
-                for (int d = 0; d < 3; ++d) {
-                    const std::uint32_t* block = grid_.block(row + std::size_t(xs[d]));
-                    const std::uint8_t image = ImageCode::pack(nxs[d], ny, nz);
-                    for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
-                        const std::uint32_t j = block[s];
-                        if (j == i) continue;
-                        __builtin_prefetch(particles + j);
-                        out.add(j, image);
-                    }
-                }
+                for (int d = 0; d < 3; ++d)
+                    cells[count++] = {grid_.block(row + std::size_t(xs[d])), ImageCode::pack(nxs[d], ny, nz)};
             }
         }
+        copyOut(i, sys_.particles.data(), cells, count, out);
     }
 
     double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {
@@ -196,25 +192,47 @@ private:
         return int(std::floor(sys_.boundary->offset(now) / grid_.width(0) + 1e-9));
     }
 
+    struct CellRef {
+        const std::uint32_t* block;
+        std::uint8_t image;
+    };
+
     /// Across the y boundary (image ny = +1: x_j + delta; ny = -1: x_j - delta) the 3 + kStripSlack cells whose
     /// images can come within one cell of i's column before delta has moved on by kStripSlack cell widths.
-    void gatherStrip(std::uint32_t i, int kx, int ny, int nz, std::size_t row, double now, Candidates& out) const {
-        const Particle* particles = sys_.particles.data();
+    void listStrip(int kx, int ny, int nz, std::size_t row, double now, CellRef* cells, int& count) const {
         const int shift = stripShift(now);
         const int first = ny > 0 ? kx - 1 - kStripSlack - shift : kx - 1 + shift;
         for (int d = 0; d < 3 + kStripSlack; ++d) {
             const int raw = first + d;
             const int c = ((raw % grid_.cells(0)) + grid_.cells(0)) % grid_.cells(0);
             const int nx = (raw - c) / grid_.cells(0);
-            const std::uint32_t* block = grid_.block(row + std::size_t(c));
-            const std::uint8_t image = ImageCode::pack(nx, ny, nz);
+            cells[count++] = {grid_.block(row + std::size_t(c)), ImageCode::pack(nx, ny, nz)};
+        }
+    }
+
+    /// Every member of the listed cells but i itself, in the order listed.
+    static void copyOut(std::uint32_t i, const Particle* particles, const CellRef* cells, int count, Candidates& out) {
+        std::size_t total = 0;
+        for (int c = 0; c < count; ++c) total += cells[c].block[0];
+        out.ids.resize(total);
+        out.images.resize(total);
+        std::uint32_t* ids = out.ids.data();
+        std::uint8_t* images = out.images.data();
+        std::size_t n = 0;
+        for (int c = 0; c < count; ++c) {
+            const std::uint32_t* block = cells[c].block;
+            const std::uint8_t image = cells[c].image;
             for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
                 const std::uint32_t j = block[s];
                 if (j == i) continue;
-                __builtin_prefetch(particles + j);
-                out.add(j, image);
+                __builtin_prefetch(particles + j);  // for the interaction, which reads it next
+                ids[n] = j;
+                images[n] = image;
+                ++n;
             }
         }
+        out.ids.resize(n);
+        out.images.resize(n);
     }
 
     System& sys_;
