@@ -10,7 +10,7 @@ built_ricochet=$1 src=$2
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$src/tests/support/cli_lib.sh"
 # expect STATUS DESCRIPTION -- command...: the exit status, stderr kept in err.txt.
 expect() {
     local want=$1 what=$2
@@ -22,13 +22,7 @@ expect() {
 says() { grep -q -- "$1" err.txt || { cat err.txt >&2; fail "$2: the message does not say '$1'"; }; }
 
 # --- install: the build tree is the one holding the program under test
-build=$(dirname "$built_ricochet")
-while [ ! -f "$build/CMakeCache.txt" ]; do
-    [ "$build" != / ] || fail "no CMake build tree above $built_ricochet"
-    build=$(dirname "$build")
-done
-cmake --install "$build" --prefix "$T/prefix" >install.log || { cat install.log; fail "cmake --install"; }
-R=$T/prefix/bin/ricochet
+install_ricochet "$built_ricochet" "$T/prefix"
 for f in bin/ricochet include/ricochet/plugin_api.hpp lib/cmake/Ricochet/RicochetConfig.cmake; do
     [ -e "$T/prefix/$f" ] || [ -e "$T/prefix/${f/lib\//lib64/}" ] || fail "not installed: $f"
 done
@@ -43,11 +37,7 @@ for f in "$src"/plugins/output/*.cpp "$src"/plugins/output/*.hpp; do
 done
 
 # --- build the example out of tree, against the installation only
-cmake -S "$src/examples/plugins/pair_separation" -B "$T/example" -DCMAKE_PREFIX_PATH="$T/prefix" >configure.log 2>&1 ||
-    { cat configure.log; fail "configuring the example"; }
-cmake --build "$T/example" >build.log 2>&1 || { cat build.log; fail "building the example"; }
-LIB=$T/example/libpair_separation.so
-[ -f "$LIB" ] || fail "the example did not produce libpair_separation.so"
+build_example_plugin "$src" "$T/prefix" "$T/example"
 
 # --- listed with its parameters and its library, beside the built-ins
 "$R" plugins --load-plugin "$LIB" >plugins.txt

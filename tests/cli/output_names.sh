@@ -8,18 +8,7 @@ R=$1
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
-fail() { echo "FAIL: $*" >&2; exit 1; }
-# refused DESCRIPTION WORD... -- command...: exit status 3, one line on stderr naming every WORD.
-refused() {
-    local what=$1 got=0 words=()
-    shift
-    while [ "$1" != "--" ]; do words+=("$1"); shift; done
-    shift
-    "$@" >out.txt 2>err.txt || got=$?
-    [ "$got" -eq 3 ] || { cat out.txt err.txt >&2; fail "$what: exit status $got, expected 3"; }
-    [ "$(wc -l <err.txt)" -eq 1 ] || { cat err.txt >&2; fail "$what: not a one-line error"; }
-    for w in "${words[@]}"; do grep -qF -- "$w" err.txt || { cat err.txt >&2; fail "$what: the message does not name '$w'"; }; done
-}
+source "$2/tests/support/cli_lib.sh"
 
 "$R" init --cells 3,3,3 --density 0.5 --seed 2 -o start.xml >/dev/null
 refused "a second Thermo without a name" "'Thermo'" '<Output type="Thermo">' "name 'Thermo'" "name=" -- \

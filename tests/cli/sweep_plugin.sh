@@ -11,34 +11,17 @@ built_ricochet=$1 src=$2
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
-fail() { echo "FAIL: $*" >&2; exit 1; }
-# refused DESCRIPTION WORD... -- command...: exit status 3, one line on stderr naming every WORD, no folder.
-refused() {
-    local what=$1 got=0 words=()
-    shift
-    while [ "$1" != "--" ]; do words+=("$1"); shift; done
-    shift
+source "$src/tests/support/cli_lib.sh"
+# refused_sweep DESCRIPTION WORD... -- command...: refused, and no output folder made.
+refused_sweep() {
     rm -rf refused_out
-    "$@" --out refused_out >out.txt 2>err.txt || got=$?
-    [ "$got" -eq 3 ] || { cat out.txt err.txt >&2; fail "$what: exit status $got, expected 3"; }
-    [ "$(wc -l <err.txt)" -eq 1 ] || { cat err.txt >&2; fail "$what: not a one-line error"; }
-    for w in "${words[@]}"; do grep -qF -- "$w" err.txt || { cat err.txt >&2; fail "$what: the message does not name '$w'"; }; done
-    [ ! -e refused_out ] || fail "$what: the output folder was created"
+    refused "$@" --out refused_out
+    [ ! -e refused_out ] || fail "$1: the output folder was created"
 }
 
 # --- install, and build the example plugin against the installation only
-build=$(dirname "$built_ricochet")
-while [ ! -f "$build/CMakeCache.txt" ]; do
-    [ "$build" != / ] || fail "no CMake build tree above $built_ricochet"
-    build=$(dirname "$build")
-done
-cmake --install "$build" --prefix "$T/prefix" >install.log || { cat install.log; fail "cmake --install"; }
-R=$T/prefix/bin/ricochet
-cmake -S "$src/examples/plugins/pair_separation" -B "$T/example" -DCMAKE_PREFIX_PATH="$T/prefix" >configure.log 2>&1 ||
-    { cat configure.log; fail "configuring the example"; }
-cmake --build "$T/example" >build.log 2>&1 || { cat build.log; fail "building the example"; }
-LIB=$T/example/libpair_separation.so
-[ -f "$LIB" ] || fail "the example did not produce libpair_separation.so"
+install_ricochet "$built_ricochet" "$T/prefix"
+build_example_plugin "$src" "$T/prefix" "$T/example"
 
 # --- 2 state points x 1 run, 2 pieces each, the plugin's output in every task
 spec() {  # spec FILE OUTPUT-ELEMENT
@@ -98,14 +81,14 @@ got=0
     fail "a recorded library that is gone: status $got, $(cat err.txt)"
 
 # --- refused before anything runs
-refused "a missing library" "nope.so" "no such file" -- "$R" sweep gr.xml --jobs 1 --load-plugin ./nope.so
+refused_sweep "a missing library" "nope.so" "no such file" -- "$R" sweep gr.xml --jobs 1 --load-plugin ./nope.so
 echo "not a library" >libtext.so
-refused "a file that is not a library" "libtext.so" "cannot be loaded" -- "$R" sweep gr.xml --load-plugin ./libtext.so
-refused "the plugin's output without its library" "gr.xml" "unknown Output type 'PairSeparation'" -- "$R" sweep gr.xml
+refused_sweep "a file that is not a library" "libtext.so" "cannot be loaded" -- "$R" sweep gr.xml --load-plugin ./libtext.so
+refused_sweep "the plugin's output without its library" "gr.xml" "unknown Output type 'PairSeparation'" -- "$R" sweep gr.xml
 spec bad.xml 'bins="0"'
-refused "a bad parameter of the output" "bad.xml" '<Output type="PairSeparation">' "bins" "0" -- "$R" sweep bad.xml --load-plugin "$LIB"
+refused_sweep "a bad parameter of the output" "bad.xml" '<Output type="PairSeparation">' "bins" "0" -- "$R" sweep bad.xml --load-plugin "$LIB"
 spec typo.xml 'bns="20"'
-refused "an unknown parameter" "typo.xml" "bns" -- "$R" sweep typo.xml --load-plugin "$LIB"
+refused_sweep "an unknown parameter" "typo.xml" "bns" -- "$R" sweep typo.xml --load-plugin "$LIB"
 spec lib.xml "library=\"$LIB\""
-refused "a library named in the sweep file" "lib.xml" "--load-plugin" -- "$R" sweep lib.xml
+refused_sweep "a library named in the sweep file" "lib.xml" "--load-plugin" -- "$R" sweep lib.xml
 echo "ok: the plugin's output in every task of a sweep, its library recorded and reloaded, bad libraries refused"
