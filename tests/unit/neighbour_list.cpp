@@ -27,7 +27,7 @@ std::unique_ptr<System> dense(std::uint64_t seed) {
     return sys;
 }
 
-std::unique_ptr<System> sheared(std::uint64_t seed) {
+std::unique_ptr<System> sheared(std::uint64_t seed, const std::string& params = "") {
     LatticeSpec spec;
     spec.cells = {12, 3, 3};  // N = 432, box 4:1:1, L_x = 21.4: 14 list cells along x
     spec.density = 0.7;
@@ -35,7 +35,7 @@ std::unique_ptr<System> sheared(std::uint64_t seed) {
     spec.shearRate = 1;
     spec.seed = seed;
     auto sys = makeLatticeState(spec);
-    useNeighbourList(*sys);
+    useNeighbourList(*sys, params);
     return sys;
 }
 
@@ -121,14 +121,7 @@ BOOST_AUTO_TEST_CASE(sheared_never_overlaps_and_continues_exactly) {
 // executed as that crossing (a wrap before the face), leaving the particle outside the box; the saved state
 // was then refused on load. Seed 8 with shell 0.6 hits it several times within 40 000 collisions.
 BOOST_AUTO_TEST_CASE(sheared_window_end_is_a_rebuild_not_a_wrap) {
-    LatticeSpec spec;
-    spec.cells = {12, 3, 3};
-    spec.density = 0.7;
-    spec.alpha = 0.7;
-    spec.shearRate = 1;
-    spec.seed = 8;
-    auto sys = makeLatticeState(spec);
-    useNeighbourList(*sys, ":shell=0.6");
+    auto sys = sheared(8, ":shell=0.6");
     const Vec3& L = sys->boundary->length();
     std::size_t outside = 0;  // beyond the rounding of a wrap (the loader's tolerance), at any check
     {
