@@ -99,6 +99,17 @@ every_piece_once killed
 "$R" sweep --table killed >killed.csv
 "$R" sweep --table clean >clean.csv
 cmp killed.csv clean.csv || fail "killed-and-restarted table differs from the uninterrupted one: $(diff killed.csv clean.csv)"
+# Killed after a piece's files were in place but before its history line (a real kill lands there only by
+# chance): the restart records the piece as done, once, and does not run it again.
+cp -r clean unlogged
+task=$(ls -d unlogged/tasks/* | head -1)
+rm "$task/result.json"
+grep -v -e "^segment 6 done$" -e "^done$" "$task/history.log" >"$task/history.tmp" && mv "$task/history.tmp" "$task/history.log"
+"$R" sweep long.xml --out unlogged --jobs 1 -q || fail "restart after an unlogged piece failed"
+every_piece_once unlogged
+[ "$(grep -c '^\$ ' "$task/log.txt")" -eq "$(grep -c '^\$ ' "clean/tasks/$(basename "$task")/log.txt")" ] ||
+    fail "the finished piece was run again: $(tail -3 "$task/log.txt")"
+"$R" sweep --table unlogged | cmp - clean.csv || fail "the table after an unlogged piece differs"
 
 # An MPI rank killed midway: OpenMPI ends the job, and the same command started again finishes the sweep.
 if [ -n "${have_mpi:-}" ]; then

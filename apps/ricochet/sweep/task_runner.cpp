@@ -7,6 +7,7 @@
 #include "ricochet/state_file.hpp"
 #include "ricochet/text_util.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fcntl.h>
@@ -65,6 +66,28 @@ long lastFinishedSegment(const std::string& dir, std::size_t total) {
         if (fs::exists(dir + "/" + segmentName(k) + ".json") && fs::exists(dir + "/" + segmentName(k) + ".xml.gz"))
             return long(k);
     return fs::exists(dir + "/" + segmentName(0) + ".xml.gz") ? 0 : -1;
+}
+
+/// Highest k of a "segment k done" line in the history, or -1.
+long lastLoggedSegment(const std::string& history) {
+    std::ifstream in(history);
+    long last = -1;
+    std::string line;
+    while (std::getline(in, line)) {
+        long k = 0;
+        char rest = 0;
+        if (std::sscanf(line.c_str(), "segment %ld done%c", &k, &rest) == 1) last = std::max(last, k);
+    }
+    return last;
+}
+
+/// A sweep killed between finishing a piece (its files renamed into place) and logging it leaves the history
+/// one line short: the piece is done and will not run again, so its line is written now.
+void logUnloggedSegments(const std::string& history, long finished) {
+    const long logged = lastLoggedSegment(history);
+    if (logged >= finished) return;
+    appendLine(history, "stopped after segment " + std::to_string(finished) + " was finished, before it was logged:");
+    for (long k = logged + 1; k <= finished; ++k) appendLine(history, "segment " + std::to_string(k) + " done");
 }
 
 std::string fmt(double x) { return formatDouble(x); }
@@ -210,6 +233,7 @@ public:
         if (!lock.held()) return {Outcome::Busy, "another worker holds " + dir_ + "/lock"};
         fs::remove(dir_ + "/failed.txt");
         long done = lastFinishedSegment(dir_, segments_.size());
+        logUnloggedSegments(dir_ + "/history.log", done);
         appendLine(dir_ + "/history.log", done < 0 ? "start" : "resume after segment " + std::to_string(done));
         try {
             if (done < 0 && !initialState()) return stopped();
