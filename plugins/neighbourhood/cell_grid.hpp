@@ -56,6 +56,11 @@ public:
     const std::vector<std::uint32_t>& membership() const { return cell_; }
     /// Block of cell c: block[0] members, ids in block[1 .. block[0]].
     const std::uint32_t* block(std::size_t c) const { return cells_.data() + c * stride_; }
+    /// Ids a block holds; any block may be read kReadAhead words past its end (the last one too).
+    std::uint32_t capacity() const { return stride_ - 1; }
+    static constexpr std::uint32_t kReadAhead = 8;
+    /// Place of particle i in its cell's block: block[slot(i)] == i.
+    std::uint32_t slot(std::uint32_t i) const { return slot_[i]; }
 
     void move(std::uint32_t i, std::uint32_t c) {
         if (c == cell_[i]) return;
@@ -66,7 +71,7 @@ public:
 private:
     void layout(std::uint32_t capacity) {
         stride_ = capacity + 1;
-        cells_.assign(size() * stride_, 0);
+        cells_.assign(size() * stride_ + kReadAhead, 0);
         slot_.assign(cell_.size(), 0);
         for (std::uint32_t i = 0; i < cell_.size(); ++i) insert(i, cell_[i]);
     }

@@ -12,6 +12,7 @@
 #include "ricochet/text_util.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 namespace ricochet {
@@ -70,6 +71,7 @@ public:
         loaded_.clear();
         built_ = true;
         grid_.fill(member);
+        packable_ = sys_.size() <= Candidates::kMaxPackedId;
     }
 
     void gather(std::uint32_t i, double now, Candidates& out) const override {
@@ -78,7 +80,7 @@ public:
         // by one costs more than the predictions (a byte store may alias the vectors' own pointers, so every
         // append reloads them). Each partner's record is prefetched for the interaction.
         CellRef cells[9 * (3 + kStripSlack)];
-        int count = 0;
+        int count = 0, own = -1;
         int k[3];
         grid_.coords(grid_.cellOf(i), k);
         int xs[3], nxs[3];
@@ -97,11 +99,13 @@ public:
                     listStrip(k[0], ny, nz, row, now, cells, count);
                     continue;
                 }
+                if (dy == 0 && dz == 0) own = count + 1;
                 for (int d = 0; d < 3; ++d)
                     cells[count++] = {grid_.block(row + std::size_t(xs[d])), ImageCode::pack(nxs[d], ny, nz)};
             }
         }
-        copyOut(i, sys_.particles.data(), cells, count, out);
+        if (packable_) copyPacked(i, cells, count, own, out);
+        else copyOut(i, sys_.particles.data(), cells, count, out);
     }
 
     double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {
@@ -210,7 +214,40 @@ private:
         }
     }
 
-    /// Every member of the listed cells but i itself, in the order listed.
+    /// Every member of the listed cells but i itself, packed (id, image) into this list's buffer. Each block is
+    /// copied in whole chunks of 8 ids without looking at them, and its count says how many are kept: a copy
+    /// loop whose trip count follows the cell's occupancy (0 to 4 at liquid densities) was mispredicted at
+    /// nearly every cell, which cost more than the copying. i itself, in its own cell (cells[own]), is then
+    /// replaced by the last candidate (the order of candidates does not change a prediction, a minimum).
+    void copyPacked(std::uint32_t i, const CellRef* cells, int count, int own, Candidates& out) const {
+        constexpr std::uint32_t kChunk = CellGrid::kReadAhead;
+        const std::size_t room = std::size_t(count) * grid_.capacity() + kChunk;
+        if (packed_.size() < room) packed_.resize(room);
+        std::uint32_t* const dst = packed_.data();
+        std::uint32_t n = 0, ownStart = 0;
+        for (int c = 0; c < count; ++c) {
+            const std::uint32_t* block = cells[c].block;
+            const std::uint32_t members = block[0], image = cells[c].image;
+            if (c == own) ownStart = n;
+            std::uint32_t s = 0;
+            do {  // reads at most kReadAhead words past the block, which the grid allows
+                std::uint32_t chunk[kChunk];
+                std::memcpy(chunk, block + 1 + s, sizeof chunk);
+                for (std::uint32_t& e : chunk) e = (e << Candidates::kImageBits) | image;
+                std::memcpy(dst + n + s, chunk, sizeof chunk);
+                s += kChunk;
+            } while (s < members);
+            n += members;
+        }
+        dst[ownStart + grid_.slot(i) - 1] = dst[n - 1];
+        --n;
+        const Particle* particles = sys_.particles.data();
+        for (std::uint32_t k = 0; k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(dst[k]));  // for the interaction
+        out.view(dst, n);
+    }
+
+    /// Every member of the listed cells but i itself, in the order listed (as ids and images: systems too
+    /// large for packed entries).
     static void copyOut(std::uint32_t i, const Particle* particles, const CellRef* cells, int count, Candidates& out) {
         std::size_t total = 0;
         for (int c = 0; c < count; ++c) total += cells[c].block[0];
@@ -241,6 +278,8 @@ private:
     std::vector<std::uint32_t> loaded_;
     bool built_ = false;
     bool sliding_ = false;
+    bool packable_ = true;  ///< ids fit packed entries (Candidates::kMaxPackedId)
+    mutable std::vector<std::uint32_t> packed_;  ///< the candidates of the last gather
 };
 
 RICOCHET_REGISTER_PLUGIN(Neighbourhood, CellList)
