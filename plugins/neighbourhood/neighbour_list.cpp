@@ -87,7 +87,8 @@ public:
         double best = exitTime(p, centre_[i]);
         data = kRebuild;
         const Vec3& L = sys_.boundary->length();
-        for (int a = 0; a < 3; ++a) {
+        for (unsigned axes = faceAxes_[i]; axes; axes &= axes - 1) {
+            const int a = __builtin_ctz(axes);
             const double v = p.v[a];
             if (v == 0) continue;
             const double dt = ((v > 0 ? L[a] : 0.0) - p.r[a]) / v;
@@ -264,6 +265,8 @@ private:
         }
         loaded_.clear();
         built_ = true;
+        faceAxes_.resize(sys_.size());
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) faceAxes_[i] = facesWithinReach(centre_[i]);
         lastRebuild_ = rebuilt_.empty() ? 0 : *std::max_element(rebuilt_.begin(), rebuilt_.end());
         std::vector<std::uint32_t> member(sys_.size());
         for (std::uint32_t i = 0; i < sys_.size(); ++i) member[i] = grid_.cellOfPosition(centre_[i]);
@@ -472,8 +475,21 @@ private:
         return ImageCode::pack(-ImageCode::nx(image), -ImageCode::ny(image), -ImageCode::nz(image));
     }
 
+    /// Axes (bit a for axis a) along which a particle centred at c may reach a face of the box before it
+    /// leaves its bounding sphere. Along any other axis the sphere, even widened by another shell/2 (a margin
+    /// that no rounding of the two times comes near), lies inside the box: the exit comes first, so the face's
+    /// crossing time could never be the earliest and nextEvent does not compute it (a division saved).
+    std::uint8_t facesWithinReach(const Vec3& c) const {
+        const Vec3& L = sys_.boundary->length();
+        std::uint8_t axes = 0;
+        for (int a = 0; a < 3; ++a)
+            if (!(c[a] >= shell_ && c[a] <= L[a] - shell_)) axes |= std::uint8_t(1u << a);
+        return axes;
+    }
+
     void moveCentre(std::uint32_t i, const Vec3& r) {
         centre_[i] = r;
+        faceAxes_[i] = facesWithinReach(r);
         grid_.move(i, grid_.cellOfPosition(r));
     }
 
@@ -490,6 +506,7 @@ private:
     std::vector<Vec3> centre_;
     std::vector<std::uint64_t> rebuilt_;
     std::vector<std::int32_t> window_;
+    std::vector<std::uint8_t> faceAxes_;  ///< facesWithinReach(centre) of each particle (not saved: derived)
     std::uint64_t lastRebuild_ = 0;
     std::vector<Saved> loaded_;
     bool built_ = false;
