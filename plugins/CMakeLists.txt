@@ -10,6 +10,7 @@ add_library(ricochet_plugins OBJECT
   interaction/hard_sphere.cpp
   neighbourhood/cell_list.cpp
   neighbourhood/neighbour_list.cpp
+  neighbourhood/sheared_neighbour_list.cpp
   boundary/lees_edwards.cpp
   dynamics/sllod.cpp
   output/thermo.cpp

@@ -1,0 +1,562 @@
+// Neighbourhood "ShearedNeighbourList": neighbour lists for simple shear (Lees-Edwards), whose bounding spheres
+// follow the streaming flow u = gamma_dot (y - L_y/2) x (the SLLOD profile). A particle then leaves its sphere
+// through its slow peculiar motion, not through the flow, which in a fixed-centre list (NeighbourList) or a
+// cell list (CellList) makes particles near the sliding boundary rebuild or cross cells several times per
+// mean free time. Any centre velocity would be correct; this one is what makes the lists last.
+//
+// Particle i's centre is c(t) = c0 + u(c0.y) (t - t0) x: where it was at its last rebuild (at time t0), carried
+// by the flow. Its list holds every particle whose centre comes within sigma_max + shell of i's during the
+// window [t0, t0 + W], W = strain_window / gamma_dot. Two centres separate only along x, at gamma_dot times
+// their y separation; across the sliding boundary too, since an image's centre moves with the streaming
+// velocity of its own height. So the least separation over the window is exact: the x separation is linear
+// in time. Leaving the sphere (radius shell/2), the box, or the end of the window is a rebuild event.
+//
+// A pair is listed if the one of the two rebuilt last (the decider) saw it within reach over its own window,
+// which covers what remains of the other's. Candidates are found on a grid of sheared coordinates: xi is a
+// centre's x at the grid time t_g, where every centre stands still. The grid is re-cut (O(N)) once the strain
+// since t_g passes kRegridStrain, so a search reaches at most a few cells further along x.
+//
+// The x image of a partner across the sliding boundary depends on the offset, which is kept modulo L_x and
+// jumps by L_x now and then: it is taken afresh from the centres whenever such a list is handed over.
+//
+// Exact continuation: the centres (position, time placed) and the rebuild sequence are saved; the lists are
+// made from them. The grid is not saved: it changes which cells are searched, never which pairs are listed.
+#include "cell_grid.hpp"
+#include "../simd_support.hpp"
+#include "ricochet/registry.hpp"
+#include "ricochet/system.hpp"
+#include "ricochet/text_util.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace ricochet {
+
+class ShearedNeighbourList : public Neighbourhood {
+public:
+    static const PluginSchema& describe() {
+        static const PluginSchema schema =
+            PluginSchema("Neighbourhood", "ShearedNeighbourList",
+                         "Neighbour lists for Lees-Edwards shear whose spheres move with the streaming flow; leaving one's "
+                         "sphere, the box or the list's time window is a particle event. Fastest for dense sheared "
+                         "systems.")
+                .real("shell", "0.6", "sigma",
+                      "skin added to sigma_max: particles whose centres come within sigma_max + shell during the window "
+                      "are neighbours",
+                      1e-6, 10)
+                .real("strain_window", "0.3", "",
+                      "strain (gamma_dot times time) over which a list stays valid: longer windows mean longer lists "
+                      "and fewer rebuilds",
+                      1e-3, 10)
+                .boolean("simd", "true",
+                         "scan centres 8 at a time with AVX-512 where the processor has it when a list is made "
+                         "(false: one at a time); both make the same lists");
+        return schema;
+    }
+
+    ShearedNeighbourList(const Config& config, System& system)
+        : sys_(system), shell_(config.real("shell")), strainWindow_(config.real("strain_window")),
+          simd_(config.boolean("simd")), vectorised_(simd_ && processorHasAvx512()) {}
+
+    const PluginSchema& schema() const override { return describe(); }
+    void save(ConfigWriter& out) const override {
+        out.set("shell", shell_).set("strain_window", strainWindow_).set("simd", simd_);
+    }
+
+    void build() override {
+        if (sys_.size() > kMaxParticles)
+            throw InputError("ShearedNeighbourList: at most " + std::to_string(kMaxParticles) + " particles (this state has " +
+                             std::to_string(sys_.size()) + "); use Neighbourhood CellList");
+        if (!(sys_.boundary->slidingVelocity() > 0))
+            throw InputError("ShearedNeighbourList: needs a sheared box (Boundary LeesEdwards with shear_rate > 0); use "
+                             "Neighbourhood NeighbourList or CellList");
+        const Vec3& L = sys_.boundary->length();
+        rate_ = sys_.boundary->slidingVelocity() / L.y();
+        window_ = strainWindow_ / rate_;
+        cutoff_ = sys_.interaction->range() + shell_;
+        cutoff2_ = cutoff_ * cutoff_;
+        // A hair inside shell/2, so that rounding in the exit time can never take a particle past it.
+        exitRadius2_ = std::pow(0.5 * shell_ * (1 - 1e-9), 2);
+        setUpGrid();
+        placeCentres();
+        regrid(sys_.now);
+        buildAllLists();
+    }
+
+    /// Local times move by `shift`, so time differences in the criterion round differently from now on: the
+    /// lists are made afresh, as a continued run that loads a state saved after this point makes them.
+    void onRebase(double shift) override {
+        for (Centre& c : centre_) c.since -= shift;
+        for (Centre& c : loaded_) c.since -= shift;
+        if (!built_) return;
+        regrid(sys_.now);
+        buildAllLists();
+    }
+
+    void gather(std::uint32_t i, double now, Candidates& out) const override {
+        const std::uint32_t n = length_[i];
+        if (crossing_[i]) updateImages(i, now);
+        const std::uint32_t* entries = entries_.data() + std::size_t(i) * capacity_;
+        const Particle* particles = sys_.particles.data();
+        // The partners' records are fetched while the rest of the prediction is computed.
+        for (std::uint32_t k = 0; k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(entries[k]));
+        out.view(entries, n);
+    }
+
+    double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {
+        const Particle& p = sys_.particles[i];
+        const Centre& c = centre_[i];
+        double best = std::min(exitTime(p, c), c.since + window_);
+        data = kRebuild;
+        const Vec3& L = sys_.boundary->length();
+        for (int a = 0; a < 3; ++a) {
+            const double v = p.v[a];
+            if (v == 0 || (faceFree_[i] >> a & 1)) continue;
+            const double dt = ((v > 0 ? L[a] : 0.0) - p.r[a]) / v;
+            const double t = p.t + (dt > 0 ? dt : 0.0);
+            if (t < best) {
+                best = t;
+                data = std::uint32_t(2 * a + (v > 0 ? 1 : 0));
+            }
+        }
+        return std::max(best, now);
+    }
+
+    bool execute(std::uint32_t i, std::uint32_t data, double now) override {
+        Particle& p = sys_.particles[i];
+        p.streamTo(now);
+        if (data != kRebuild) sys_.boundary->wrap(p, int(data / 2), data % 2 ? 1 : -1, now);
+        if ((now - gridCut_) * rate_ > kRegridStrain) regrid(now);
+        const std::uint32_t* list = entries_.data() + std::size_t(i) * capacity_;
+        previous_.assign(list, list + length_[i]);
+        length_[i] = 0;
+        crossing_[i] = 0;
+        imageEpoch_[i] = kNoEpoch;
+        placeCentre(i, p.r, now);
+        rebuilt_[i] = ++lastRebuild_;
+        scanFor(i, /*fromScratch=*/false);
+        updatePartners(i);
+        return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
+    }
+
+    void saveParticleState(ptree& element) const override {
+        std::string text = "\n";
+        const std::vector<Centre>& centres = built_ ? centre_ : loaded_;
+        const std::vector<std::uint64_t>& rebuilt = built_ ? rebuilt_ : loadedRebuilt_;
+        for (std::size_t i = 0; i < centres.size(); ++i)
+            text += formatDouble(centres[i].x) + " " + formatDouble(centres[i].y) + " " + formatDouble(centres[i].z) + " " +
+                    formatDouble(centres[i].since) + " " + std::to_string(rebuilt[i]) + "\n";
+        element.add("Centres", text);
+    }
+
+    void loadParticleState(const ptree& element, const std::string& where) override {
+        auto centres = element.get_child_optional("Centres");
+        if (!centres)
+            throw InputError(where + ": a state with <Events> needs <Centres> (the list centre of each particle and when it was placed)");
+        std::istringstream in(centres->get_value<std::string>());
+        loaded_.clear();
+        loadedRebuilt_.clear();
+        std::string x, y, z, since, rebuilt;
+        while (in >> x >> y >> z >> since >> rebuilt) {
+            const std::string what = where + "<Centres> row " + std::to_string(loaded_.size() + 1);
+            Centre c{parseDouble(x, what), parseDouble(y, what), parseDouble(z, what), parseDouble(since, what), 0};
+            if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.since))
+                throw InputError(what + ": the centre and its time must be finite");
+            const long long seq = parseInteger(rebuilt, what);
+            if (seq < 0) throw InputError(what + ": negative rebuild sequence number " + rebuilt);
+            loaded_.push_back(c);
+            loadedRebuilt_.push_back(std::uint64_t(seq));
+        }
+        if (!in.eof() || loaded_.size() != sys_.size())
+            throw InputError(where + "<Centres>: expected " + std::to_string(sys_.size()) +
+                             " rows of 5 numbers (x y z time rebuild), read " + std::to_string(loaded_.size()));
+    }
+
+    void forgetParticleState() override {
+        loaded_.clear();
+        loadedRebuilt_.clear();
+        built_ = false;
+    }
+
+private:
+    static constexpr std::uint32_t kRebuild = 6;
+    static constexpr std::size_t kMaxParticles = Candidates::kMaxPackedId;
+    static constexpr std::uint32_t kSpare = 8;
+    /// The grid is re-cut (O(N)) when the strain since it was cut passes this: a search during a rebuild then
+    /// reaches at most (1 + kRegridStrain + strain_window / 2) (sigma_max + shell) along xi.
+    static constexpr double kRegridStrain = 0.1;
+    static constexpr std::int64_t kNoEpoch = INT64_MIN, kMixedEpochs = INT64_MIN + 1;
+
+    /// A list centre: its position at local time `since` (when it was placed), and its x velocity.
+    struct Centre {
+        double x, y, z, since, drift;
+    };
+    static_assert(sizeof(Centre) == 5 * sizeof(double), "scanCellAvx512 gathers a centre's fields as doubles 0-4");
+    /// What the criterion needs of the decider i at the start t of its window.
+    struct Decider {
+        std::uint32_t i;
+        double t, x, y, z, slide;  ///< its centre at t; the boundary's offset at t
+    };
+    /// Centre of a sphere that stays inside the box along these axes (bits 0-2) over its window: the particle
+    /// rebuilds before it could reach those faces.
+    std::uint8_t facesOutOfReach(const Centre& c) const {
+        const Vec3& L = sys_.boundary->length();
+        const double r = 0.5 * shell_;
+        const double x0 = c.x, x1 = c.x + c.drift * window_;
+        const double lo[3] = {std::min(x0, x1), c.y, c.z}, hi[3] = {std::max(x0, x1), c.y, c.z};
+        std::uint8_t bits = 0;
+        for (int a = 0; a < 3; ++a) {
+            const double margin = 1e-9 * L[a];
+            if (lo[a] - r > margin && hi[a] + r < L[a] - margin) bits |= std::uint8_t(1 << a);
+        }
+        return bits;
+    }
+
+    double driftAt(double y) const { return rate_ * (y - 0.5 * sys_.boundary->length().y()); }
+    static double xAt(const Centre& c, double t) { return c.x + c.drift * (t - c.since); }
+
+    /// Time at which p, moving on a straight line, reaches distance sqrt(exitRadius2_) from the moving centre
+    /// c (it is inside).
+    double exitTime(const Particle& p, const Centre& c) const {
+        const double dx = p.r.x() - xAt(c, p.t), dy = p.r.y() - c.y, dz = p.r.z() - c.z;
+        const double vx = p.v.x() - c.drift, vy = p.v.y(), vz = p.v.z();
+        const double v2 = (vx * vx + vy * vy) + vz * vz;
+        if (v2 == 0) return INFINITY;
+        const double q = (dx * vx + dy * vy) + dz * vz;
+        const double room = exitRadius2_ - ((dx * dx + dy * dy) + dz * dz);
+        if (room <= 0) return p.t;  // already out (only by rounding): leave now
+        const double root = std::sqrt(q * q + v2 * room);
+        return p.t + (q <= 0 ? (root - q) / v2 : room / (q + root));  // the cancellation-free root
+    }
+
+    /// Whether j's image (., ny, nz) comes within reach of the decider during its window; if so, the image
+    /// with the x shift that brings it closest.
+    bool withinReach(const Decider& d, std::uint32_t j, int ny, int nz, std::uint8_t& image) const {
+        const Centre& cj = centre_[j];
+        const Vec3& L = sys_.boundary->length();
+        const double ey = (d.y - cj.y) - ny * L.y(), ez = (d.z - cj.z) - nz * L.z();
+        if (!(std::fabs(ey) < cutoff_ && std::fabs(ez) < cutoff_)) return false;
+        const double exRaw = (d.x - xAt(cj, d.t)) - ny * d.slide;
+        const double sweep = rate_ * ey * window_;  // change of the x separation over the window
+        // A particle stays inside the box and within shell/2 of its centre, so centres are within shell/2 of the
+        // box and |nx| <= 2 (the widest image code) for a box of at least 3 cells.
+        const double nx = std::rint((exRaw + 0.5 * sweep) / L.x());
+        const double ex = exRaw - nx * L.x(), exEnd = ex + sweep;
+        const double closest = (ex > 0) != (exEnd > 0) ? 0.0 : std::min(std::fabs(ex), std::fabs(exEnd));
+        if (!((closest * closest + ey * ey) + ez * ez < cutoff2_)) return false;
+        image = ImageCode::pack(int(nx), ny, nz);
+        return true;
+    }
+
+    // --- x images across the sliding boundary ---------------------------------------------------------
+    /// How many times the offset has wrapped (it is kept modulo L_x) by local time t, counted from local time
+    /// 0: the x image of a partner across the sliding boundary holds for one such epoch. Taken from the
+    /// boundary's own offset at t, so it changes exactly when that offset jumps.
+    std::int64_t epochAt(double t) const {
+        const Boundary& box = *sys_.boundary;
+        const double unwrapped = box.offset(0) + box.slidingVelocity() * t;
+        return std::int64_t(std::rint((unwrapped - box.offset(t)) / box.length().x()));
+    }
+    /// An entry across the sliding boundary, made in `epoch`, was written into owner's list.
+    void noteEpoch(std::uint32_t owner, std::int64_t epoch) {
+        crossing_[owner] = 1;
+        imageEpoch_[owner] = imageEpoch_[owner] == kNoEpoch || imageEpoch_[owner] == epoch ? epoch : kMixedEpochs;
+    }
+    /// Brings the x images of i's partners across the sliding boundary up to the epoch now (in place: at most
+    /// once per epoch and list), taking them afresh from the centres.
+    void updateImages(std::uint32_t i, double now) const {
+        const std::int64_t epoch = epochAt(now);
+        if (imageEpoch_[i] == epoch) return;
+        std::uint32_t* entries = entries_.data() + std::size_t(i) * capacity_;
+        const double offset = sys_.boundary->offset(now), Lx = sys_.boundary->length().x();
+        const double xi = xAt(centre_[i], now);
+        for (std::uint32_t k = 0; k < length_[i]; ++k) {
+            const std::uint8_t image = Candidates::imageOf(entries[k]);
+            const int ny = ImageCode::ny(image);
+            if (ny == 0) continue;
+            const std::uint32_t j = Candidates::idOf(entries[k]);
+            const int nx = int(std::rint((xi - xAt(centre_[j], now) - ny * offset) / Lx));
+            entries[k] = entry(j, ImageCode::pack(nx, ny, ImageCode::nz(image)));
+        }
+        imageEpoch_[i] = epoch;
+    }
+
+    // --- The grid of sheared coordinates ----------------------------------------------------------------
+    void setUpGrid() {
+        const Vec3& L = sys_.boundary->length();
+        int n[3];
+        for (int a = 0; a < 3; ++a) {
+            n[a] = int(std::floor(L[a] / (cutoff_ * (1 + 1e-9))));
+            if (n[a] < 3)
+                throw InputError("ShearedNeighbourList: the box is too small: L_" + std::string(1, "xyz"[a]) + " = " +
+                                 formatDouble(L[a]) + " holds " + std::to_string(n[a]) + " cells of sigma_max + shell = " +
+                                 formatDouble(cutoff_) + " (at least 3 are needed); use more particles or a smaller shell");
+        }
+        grid_.setUp(n, L);
+    }
+
+    /// xi: a centre's x at the grid time, folded into the box.
+    double shearedX(const Centre& c) const {
+        const double Lx = sys_.boundary->length().x();
+        const double x = xAt(c, gridTime_);
+        return x - Lx * std::floor(x / Lx);
+    }
+    std::uint32_t gridCell(const Centre& c) const { return grid_.cellOfPosition(Vec3(shearedX(c), c.y, c.z)); }
+
+    /// Re-cuts the grid at time t. Every centre's xi is its x half a window later, the middle of the windows
+    /// that start about now, so that searches reach least far.
+    void regrid(double t) {
+        gridCut_ = t;
+        gridTime_ = t + 0.5 * window_;
+        std::vector<std::uint32_t> member(sys_.size());
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) member[i] = gridCell(centre_[i]);
+        grid_.fill(member);
+    }
+
+    /// Calls visit(block, ny, nz) for every cell whose members' images (., ny, nz) may come within reach of
+    /// i's centre during a window starting at t. Along xi, the search reaches sigma_max + shell plus the shear
+    /// displacement that a y separation below it gives between the grid time and either end of the window.
+    template <class Visit>
+    void forEachNearbyCell(std::uint32_t i, double t, Visit&& visit) const {
+        const double lag = std::max(std::fabs(t - gridTime_), std::fabs(t + window_ - gridTime_));
+        const double reach = cutoff_ * (1 + rate_ * lag) * (1 + 1e-9);
+        const double xi = shearedX(centre_[i]), w = grid_.width(0), slide = sys_.boundary->offset(gridTime_);
+        const int nCells = grid_.cells(0);
+        int k[3];
+        grid_.coords(grid_.cellOf(i), k);
+        for (int dz = -1; dz <= 1; ++dz) {
+            int z = k[2] + dz, nz = 0;
+            CellGrid::wrapIndex(z, nz, grid_.cells(2));
+            for (int dy = -1; dy <= 1; ++dy) {
+                int y = k[1] + dy, ny = 0;
+                CellGrid::wrapIndex(y, ny, grid_.cells(1));
+                // Images across the sliding boundary sit at xi + ny * offset(t_g) in sheared coordinates.
+                const double centre = xi - ny * slide;
+                int first = int(std::floor((centre - reach) / w)), last = int(std::floor((centre + reach) / w));
+                if (last - first + 1 >= nCells) first = 0, last = nCells - 1;  // the whole row, each cell once
+                for (int raw = first; raw <= last; ++raw) {
+                    const int x = ((raw % nCells) + nCells) % nCells;
+                    visit(grid_.block(std::size_t(grid_.index(x, y, z))), ny, nz);
+                }
+            }
+        }
+    }
+
+    Decider deciderAt(std::uint32_t i, double t) const {
+        const Centre& c = centre_[i];
+        return {i, t, xAt(c, t), c.y, c.z, sys_.boundary->offset(t)};
+    }
+
+    /// Lists the pairs i decides over its window (which starts at its centre's time): in i's list only after
+    /// a rebuild (updatePartners() then brings the partners in line), in both lists when made from scratch
+    /// (then only the pairs i decides, against partners rebuilt before it).
+    void scanFor(std::uint32_t i, bool fromScratch) {
+        const Decider d = deciderAt(i, centre_[i].since);
+        decisionEpoch_ = epochAt(d.t);
+        forEachNearbyCell(i, d.t, [&](const std::uint32_t* block, int ny, int nz) {
+#ifdef RICOCHET_AVX512
+            if (vectorised_) return scanCellAvx512(d, block, ny, nz, fromScratch);
+#endif
+            for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
+                const std::uint32_t j = block[s];
+                std::uint8_t image;
+                if (j == i || (fromScratch && !decides(i, j)) || !withinReach(d, j, ny, nz, image)) continue;
+                listPair(i, j, image, fromScratch);
+            }
+        });
+    }
+    void listPair(std::uint32_t i, std::uint32_t j, std::uint8_t image, bool both) {
+        append(i, j, image);
+        if (both) append(j, i, mirrored(image));
+    }
+
+#ifdef RICOCHET_AVX512
+    /// scanFor()'s loop over one cell, 8 members at a time: the same operations in the same order as
+    /// withinReach() (no fused multiply-add), so the same pairs are listed.
+    RICOCHET_AVX512_TARGET void scanCellAvx512(const Decider& d, const std::uint32_t* block, int ny, int nz, bool fromScratch) {
+        const std::uint32_t count = block[0];
+        const Vec3& L = sys_.boundary->length();
+        const double* base = &centre_.data()->x;
+        const __m512d cx = _mm512_set1_pd(d.x), cy = _mm512_set1_pd(d.y), cz = _mm512_set1_pd(d.z), t = _mm512_set1_pd(d.t);
+        const __m512d shiftY = _mm512_set1_pd(ny * L.y()), shiftZ = _mm512_set1_pd(nz * L.z()),
+                      shiftX = _mm512_set1_pd(ny * d.slide);
+        const __m512d cutoff = _mm512_set1_pd(cutoff_), cutoff2 = _mm512_set1_pd(cutoff2_), rate = _mm512_set1_pd(rate_),
+                      window = _mm512_set1_pd(window_), half = _mm512_set1_pd(0.5), Lx = _mm512_set1_pd(L.x()),
+                      zero = _mm512_setzero_pd();
+        const __m256i self = _mm256_set1_epi32(int(d.i));
+        alignas(32) std::uint32_t ids[8];
+        alignas(64) double nxs[8];
+        for (std::uint32_t k = 0; k < count; k += 8) {
+            const std::uint32_t lanes = std::min<std::uint32_t>(8, count - k);
+            const __mmask8 loaded = __mmask8((1u << lanes) - 1);
+            const __m256i j = _mm256_maskz_loadu_epi32(loaded, block + 1 + k);
+            const __mmask8 live = _mm256_mask_cmpneq_epi32_mask(loaded, j, self);
+            const __m256i slot = _mm256_add_epi32(_mm256_slli_epi32(j, 2), j);  // 5 doubles per centre
+#define RICOCHET_FIELD(f) _mm512_mask_i32gather_pd(zero, live, slot, base + (f), 8)
+            const __m512d ey = _mm512_sub_pd(_mm512_sub_pd(cy, RICOCHET_FIELD(1)), shiftY);
+            const __m512d ez = _mm512_sub_pd(_mm512_sub_pd(cz, RICOCHET_FIELD(2)), shiftZ);
+            const __mmask8 near = _mm512_mask_cmp_pd_mask(_mm512_mask_cmp_pd_mask(live, _mm512_abs_pd(ey), cutoff, _CMP_LT_OQ),
+                                                          _mm512_abs_pd(ez), cutoff, _CMP_LT_OQ);
+            if (!near) continue;
+            const __m512d xj = _mm512_add_pd(RICOCHET_FIELD(0), _mm512_mul_pd(RICOCHET_FIELD(4), _mm512_sub_pd(t, RICOCHET_FIELD(3))));
+#undef RICOCHET_FIELD
+            const __m512d exRaw = _mm512_sub_pd(_mm512_sub_pd(cx, xj), shiftX);
+            const __m512d sweep = _mm512_mul_pd(_mm512_mul_pd(rate, ey), window);
+            const __m512d nx = _mm512_maskz_roundscale_pd(__mmask8(0xff), _mm512_div_pd(_mm512_add_pd(exRaw, _mm512_mul_pd(half, sweep)), Lx),
+                                                          _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);  // as std::rint
+            const __m512d ex = _mm512_sub_pd(exRaw, _mm512_mul_pd(nx, Lx)), exEnd = _mm512_add_pd(ex, sweep);
+            const __mmask8 crosses = _mm512_cmp_pd_mask(ex, zero, _CMP_GT_OQ) ^ _mm512_cmp_pd_mask(exEnd, zero, _CMP_GT_OQ);
+            const __m512d closest = _mm512_maskz_min_pd(__mmask8(~crosses), _mm512_abs_pd(ex), _mm512_abs_pd(exEnd));
+            const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(closest, closest), _mm512_mul_pd(ey, ey)), _mm512_mul_pd(ez, ez));
+            const __mmask8 listed = _mm512_mask_cmp_pd_mask(near, r2, cutoff2, _CMP_LT_OQ);
+            if (!listed) continue;
+            _mm256_store_si256(reinterpret_cast<__m256i*>(ids), j);
+            _mm512_store_pd(nxs, nx);
+            for (unsigned m = listed; m; m &= m - 1) {
+                const int lane = __builtin_ctz(m);
+                if (fromScratch && !decides(d.i, ids[lane])) continue;
+                listPair(d.i, ids[lane], ImageCode::pack(int(nxs[lane]), ny, nz), fromScratch);
+            }
+        }
+    }
+#endif
+
+    // --- Centres and lists ----------------------------------------------------------------------------
+    /// Centres, in order of preference: the saved ones, the ones this list already has (a new scheduler on
+    /// the same system), the positions now (a new or edited state: all "rebuilt" at once, sequence 0).
+    void placeCentres() {
+        if (loaded_.empty() && built_ && centre_.size() == sys_.size()) {
+            loaded_ = centre_;
+            loadedRebuilt_ = rebuilt_;
+        }
+        centre_.resize(sys_.size());
+        rebuilt_.assign(sys_.size(), 0);
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) {
+            if (loaded_.empty()) {
+                const Vec3 r = sys_.particles[i].positionAt(sys_.now);
+                centre_[i] = {r.x(), r.y(), r.z(), sys_.now, driftAt(r.y())};
+            } else {
+                centre_[i] = loaded_[i];
+                centre_[i].drift = driftAt(loaded_[i].y);
+                rebuilt_[i] = loadedRebuilt_[i];
+            }
+        }
+        faceFree_.resize(sys_.size());
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) faceFree_[i] = facesOutOfReach(centre_[i]);
+        loaded_.clear();
+        loadedRebuilt_.clear();
+        built_ = true;
+        lastRebuild_ = rebuilt_.empty() ? 0 : *std::max_element(rebuilt_.begin(), rebuilt_.end());
+    }
+
+    void placeCentre(std::uint32_t i, const Vec3& r, double now) {
+        centre_[i] = {r.x(), r.y(), r.z(), now, driftAt(r.y())};
+        faceFree_[i] = facesOutOfReach(centre_[i]);
+        grid_.move(i, gridCell(centre_[i]));
+    }
+
+    /// Whether i (rather than j) decides about the pair: the one rebuilt last; the higher id at a tie.
+    bool decides(std::uint32_t i, std::uint32_t j) const {
+        return rebuilt_[i] != rebuilt_[j] ? rebuilt_[i] > rebuilt_[j] : i > j;
+    }
+
+    /// Every list from scratch: each pair as its decider saw it.
+    void buildAllLists() {
+        length_.assign(sys_.size(), 0);
+        crossing_.assign(sys_.size(), 0);
+        imageEpoch_.assign(sys_.size(), kNoEpoch);
+        if (capacity_ == 0) capacity_ = kSpare;
+        entries_.assign(std::size_t(sys_.size()) * capacity_, 0);
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) scanFor(i, /*fromScratch=*/true);
+    }
+
+    /// After i's list was rebuilt (its old one is in previous_), brings its partners' lists in line, touching
+    /// only those that left, arrived or changed image. Entry order within a list is irrelevant.
+    void updatePartners(std::uint32_t i) {
+        const std::uint32_t n = length_[i];
+        matched_.assign(n, 0);
+        for (std::uint32_t old : previous_) {
+            const std::uint32_t j = Candidates::idOf(old);
+            const std::uint32_t* now = entries_.data() + std::size_t(i) * capacity_;
+            std::uint32_t k = 0;
+            while (k < n && Candidates::idOf(now[k]) != j) ++k;
+            if (k == n) {
+                removeEntry(j, i);
+                continue;
+            }
+            matched_[k] = 1;
+            if (now[k] != old) replaceEntry(j, i, mirrored(Candidates::imageOf(now[k])));
+        }
+        for (std::uint32_t k = 0; k < n; ++k) {
+            if (matched_[k]) continue;
+            const std::uint32_t e = entries_[std::size_t(i) * capacity_ + k];  // append() may move the lists
+            append(Candidates::idOf(e), i, mirrored(Candidates::imageOf(e)));
+        }
+    }
+
+    static std::uint32_t entry(std::uint32_t j, std::uint8_t image) { return Candidates::pack(j, image); }
+    static std::uint8_t mirrored(std::uint8_t image) {
+        return ImageCode::pack(-ImageCode::nx(image), -ImageCode::ny(image), -ImageCode::nz(image));
+    }
+    std::uint32_t* findEntry(std::uint32_t owner, std::uint32_t j) {
+        std::uint32_t* list = entries_.data() + std::size_t(owner) * capacity_;
+        for (std::uint32_t s = 0; s < length_[owner]; ++s)
+            if (Candidates::idOf(list[s]) == j) return list + s;
+        return nullptr;
+    }
+    void removeEntry(std::uint32_t owner, std::uint32_t j) {
+        if (std::uint32_t* e = findEntry(owner, j)) *e = entries_[std::size_t(owner) * capacity_ + --length_[owner]];
+    }
+    void replaceEntry(std::uint32_t owner, std::uint32_t j, std::uint8_t image) {
+        if (std::uint32_t* e = findEntry(owner, j)) {
+            *e = entry(j, image);
+            if (ImageCode::ny(image) != 0) noteEpoch(owner, decisionEpoch_);
+        }
+    }
+    void append(std::uint32_t i, std::uint32_t j, std::uint8_t image) {
+        if (length_[i] == capacity_) grow();
+        entries_[std::size_t(i) * capacity_ + length_[i]++] = entry(j, image);
+        if (ImageCode::ny(image) != 0) noteEpoch(i, decisionEpoch_);
+    }
+    /// A list is full: every list gets kSpare more places (rare: O(N)).
+    void grow() {
+        const std::uint32_t old = capacity_;
+        capacity_ += kSpare;
+        std::vector<std::uint32_t> entries(std::size_t(sys_.size()) * capacity_);
+        for (std::size_t i = 0; i < sys_.size(); ++i)
+            std::copy_n(&entries_[i * old], length_[i], &entries[i * capacity_]);
+        entries_.swap(entries);
+    }
+
+    System& sys_;
+    double shell_, strainWindow_;
+    bool simd_, vectorised_;  ///< simd: the parameter; vectorised: and the processor has AVX-512
+    double rate_ = 1, window_ = 1;  ///< strain rate; window length in time
+    double cutoff_ = 0, cutoff2_ = 0, exitRadius2_ = 0;
+    // Per particle (saved): its list centre and the sequence number of its last rebuild.
+    std::vector<Centre> centre_;
+    std::vector<std::uint64_t> rebuilt_;
+    std::uint64_t lastRebuild_ = 0;
+    std::vector<Centre> loaded_;
+    std::vector<std::uint64_t> loadedRebuilt_;
+    bool built_ = false;
+    CellGrid grid_;  ///< of the centres in sheared coordinates (xi, y, z)
+    double gridCut_ = 0, gridTime_ = 0;  ///< when the grid was cut; the time at which xi is a centre's x
+    // Lists: particle i's neighbours are entries_[i * capacity_ + k], k < length_[i] (id and image packed).
+    // gather() may bring the x images across the sliding boundary up to date in place: entries_ and imageEpoch_
+    // are mutable.
+    std::uint32_t capacity_ = 0;
+    std::vector<std::uint32_t> length_;
+    mutable std::vector<std::uint32_t> entries_;
+    std::vector<std::uint8_t> crossing_;  ///< i's list may hold partners across the sliding boundary
+    mutable std::vector<std::int64_t> imageEpoch_;  ///< the offset epoch of those partners' x images (or none, mixed)
+    std::int64_t decisionEpoch_ = 0;  ///< the epoch of the decider whose pairs are being listed
+    std::vector<std::uint8_t> faceFree_;  ///< per particle: axes whose faces it cannot reach before it rebuilds
+    std::vector<std::uint32_t> previous_;  ///< scratch of execute(): the list before the rebuild
+    std::vector<std::uint8_t> matched_;    ///< scratch of updatePartners()
+};
+
+RICOCHET_REGISTER_PLUGIN(Neighbourhood, ShearedNeighbourList)
+
+}  // namespace ricochet
