@@ -315,9 +315,10 @@ private:
 
     /// predictImpl<true, Packed> for 8 candidates at a time: the same operations in the same order on each lane
     /// (no fused multiply-add: -ffp-contract=off), so every candidate's time has the same bits as on the
-    /// scalar path. It drops no candidate early (the scalar loop skips a pair whose lower bound already
-    /// exceeds the best time by a relative 1e-12), which could only matter for two times equal to the last
-    /// bit with the later-skipped one having the lower id: the minimum over (time, id) is otherwise the same.
+    /// scalar path. Both drop a pair whose lower bound already exceeds the best time by a relative 1e-12
+    /// before the square root and division (here the best as of the start of the 8; the scalar loop's is
+    /// updated pair by pair), which could only matter for two times equal to the last bit with the skipped one
+    /// having the lower id: the minimum over (time, id) is otherwise the same.
     template <bool Packed>
     RICOCHET_AVX512_TARGET PairEvent predictAvx512(std::uint32_t i, const Candidates& c, double now) const {
         const Particle* particles = sys_.particles.data();
@@ -332,11 +333,11 @@ private:
         const __m512d vNow = _mm512_set1_pd(now), sigma2 = _mm512_set1_pd(sigma2_[0]), zero = _mm512_setzero_pd();
         const double speedI2 = (pi.v.x() * pi.v.x() + pi.v.y() * pi.v.y()) + pi.v.z() * pi.v.z();
         const __m512d resolution = _mm512_set1_pd(kResolution * kResolution);
+        const __m512d minusTwo = _mm512_set1_pd(-2.0), margin = _mm512_set1_pd(1 + 1e-12);
         const __m256i imageMask = _mm256_set1_epi32(int(Candidates::kImageMask));
         const __m256i primary = _mm256_set1_epi32(ImageCode::kPrimary);
         const ImageShifts& shifts = imageShifts();
         PairEvent best{c.horizon, UINT32_MAX};
-        alignas(64) double times[8];
         alignas(32) std::uint32_t partners[8];
         const std::uint32_t n = std::uint32_t(c.size());
         for (std::uint32_t k = 0; k < n; k += 8) {
@@ -380,13 +381,17 @@ private:
             const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
             const __m512d gap = _mm512_sub_pd(r2, sigma2);
             const __mmask8 overlapping = _mm512_mask_cmp_pd_mask(approaching, gap, zero, _CMP_LE_OQ);
-            const __mmask8 apart = approaching & ~overlapping;
+            // As the scalar loop: dt >= gap / (-2 rv), so a pair whose bound exceeds the best so far cannot win.
+            const __m512d bound = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(minusTwo, rv), _mm512_set1_pd(best.time - now)), margin);
+            const __mmask8 apart = approaching & ~overlapping & ~_mm512_cmp_pd_mask(gap, bound, _CMP_GT_OQ);
+            if (!(apart | overlapping)) continue;
             const __m512d v2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ux, ux), _mm512_mul_pd(uy, uy)), _mm512_mul_pd(uz, uz));
             const __m512d rvrv = _mm512_mul_pd(rv, rv);
             const __m512d discriminant = _mm512_sub_pd(rvrv, _mm512_mul_pd(v2, gap));
             // scalar: "if (discriminant < 0) continue", so NaN goes on (and loses every comparison below)
             const __mmask8 meeting = apart & ~_mm512_cmp_pd_mask(discriminant, zero, _CMP_LT_OQ);
-            const __m512d dt = _mm512_div_pd(gap, _mm512_add_pd(_mm512_sub_pd(zero, rv), _mm512_maskz_sqrt_pd(meeting, discriminant)));
+            const __m512d dt = meeting ? _mm512_maskz_div_pd(meeting, gap, _mm512_add_pd(_mm512_sub_pd(zero, rv), _mm512_maskz_sqrt_pd(meeting, discriminant)))
+                                       : zero;
             __mmask8 valid = meeting;
             if (overlapping) {  // see resolvable(): the same products in the same order
                 const __m512d speed2 = _mm512_add_pd(
@@ -397,13 +402,20 @@ private:
             }
             if (!valid) continue;
             const __m512d t = _mm512_add_pd(vNow, _mm512_mask_blend_pd(overlapping, dt, zero));
-            _mm512_store_pd(times, t);
+            // The earliest of the 8, then the lowest id among the lanes at that time (ties are rare). A NaN time
+            // never wins, as on the scalar path.
+            valid &= _mm512_cmp_pd_mask(t, t, _CMP_ORD_Q);
+            const __m512d masked = _mm512_mask_blend_pd(valid, _mm512_set1_pd(INFINITY), t);
+            // (The maskz forms: GCC 12's plain ones warn of an uninitialised operand inside its own header.)
+            const __mmask8 all = 0xff;
+            const __m512d m4 = _mm512_maskz_min_pd(all, masked, _mm512_maskz_shuffle_f64x2(all, masked, masked, _MM_SHUFFLE(1, 0, 3, 2)));
+            const __m512d m2 = _mm512_maskz_min_pd(all, m4, _mm512_maskz_shuffle_f64x2(all, m4, m4, _MM_SHUFFLE(2, 3, 0, 1)));
+            const double earliest = _mm512_cvtsd_f64(_mm512_maskz_min_pd(all, m2, _mm512_maskz_permute_pd(all, m2, 0x55)));
+            if (!(earliest <= best.time)) continue;
             _mm256_store_si256(reinterpret_cast<__m256i*>(partners), j);
-            for (unsigned m = valid; m; m &= m - 1) {
-                const int lane = __builtin_ctz(m);
-                const double tl = times[lane];
-                const std::uint32_t jl = partners[lane];
-                if (tl < best.time || (tl == best.time && jl < best.partner)) best = {tl, jl};
+            for (unsigned m = _mm512_mask_cmp_pd_mask(valid, t, _mm512_set1_pd(earliest), _CMP_EQ_OQ); m; m &= m - 1) {
+                const std::uint32_t jl = partners[__builtin_ctz(m)];
+                if (earliest < best.time || jl < best.partner) best = {earliest, jl};
             }
         }
         return best.partner == UINT32_MAX ? PairEvent{} : best;
