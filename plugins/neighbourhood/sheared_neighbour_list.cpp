@@ -73,6 +73,7 @@ public:
                              "Neighbourhood NeighbourList or CellList");
         const Vec3& L = sys_.boundary->length();
         rate_ = sys_.boundary->slidingVelocity() / L.y();
+        inverseLx_ = 1 / L.x();
         window_ = strainWindow_ / rate_;
         cutoff_ = sys_.interaction->range() + shell_;
         cutoff2_ = cutoff_ * cutoff_;
@@ -192,7 +193,6 @@ private:
     struct Centre {
         double x, y, z, since, drift;
     };
-    static_assert(sizeof(Centre) == 5 * sizeof(double), "scanCellAvx512 gathers a centre's fields as doubles 0-4");
     /// What the criterion needs of the decider i at the start t of its window.
     struct Decider {
         std::uint32_t i;
@@ -241,7 +241,7 @@ private:
         const double sweep = rate_ * ey * window_;  // change of the x separation over the window
         // A particle stays inside the box and within shell/2 of its centre, so centres are within shell/2 of the
         // box and |nx| <= 2 (the widest image code) for a box of at least 3 cells.
-        const double nx = std::rint((exRaw + 0.5 * sweep) / L.x());
+        const double nx = std::rint((exRaw + 0.5 * sweep) * inverseLx_);
         const double ex = exRaw - nx * L.x(), exEnd = ex + sweep;
         const double closest = (ex > 0) != (exEnd > 0) ? 0.0 : std::min(std::fabs(ex), std::fabs(exEnd));
         if (!((closest * closest + ey * ey) + ez * ez < cutoff2_)) return false;
@@ -312,9 +312,10 @@ private:
         std::vector<std::uint32_t> member(sys_.size());
         for (std::uint32_t i = 0; i < sys_.size(); ++i) member[i] = gridCell(centre_[i]);
         grid_.fill(member);
+        mirrorAll();
     }
 
-    /// Calls visit(block, ny, nz) for every cell whose members' images (., ny, nz) may come within reach of
+    /// Calls visit(cell, ny, nz) for every cell whose members' images (., ny, nz) may come within reach of
     /// i's centre during a window starting at t. Along xi, the search reaches sigma_max + shell plus the shear
     /// displacement that a y separation below it gives between the grid time and either end of the window.
     template <class Visit>
@@ -337,7 +338,7 @@ private:
                 if (last - first + 1 >= nCells) first = 0, last = nCells - 1;  // the whole row, each cell once
                 for (int raw = first; raw <= last; ++raw) {
                     const int x = ((raw % nCells) + nCells) % nCells;
-                    visit(grid_.block(std::size_t(grid_.index(x, y, z))), ny, nz);
+                    visit(std::size_t(grid_.index(x, y, z)), ny, nz);
                 }
             }
         }
@@ -354,10 +355,11 @@ private:
     void scanFor(std::uint32_t i, bool fromScratch) {
         const Decider d = deciderAt(i, centre_[i].since);
         decisionEpoch_ = epochAt(d.t);
-        forEachNearbyCell(i, d.t, [&](const std::uint32_t* block, int ny, int nz) {
+        forEachNearbyCell(i, d.t, [&](std::size_t cell, int ny, int nz) {
 #ifdef RICOCHET_AVX512
-            if (vectorised_) return scanCellAvx512(d, block, ny, nz, fromScratch);
+            if (vectorised_) return scanCellAvx512(d, cell, ny, nz, fromScratch);
 #endif
+            const std::uint32_t* block = grid_.block(cell);
             for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
                 const std::uint32_t j = block[s];
                 std::uint8_t image;
@@ -374,15 +376,17 @@ private:
 #ifdef RICOCHET_AVX512
     /// scanFor()'s loop over one cell, 8 members at a time: the same operations in the same order as
     /// withinReach() (no fused multiply-add), so the same pairs are listed.
-    RICOCHET_AVX512_TARGET void scanCellAvx512(const Decider& d, const std::uint32_t* block, int ny, int nz, bool fromScratch) {
+    RICOCHET_AVX512_TARGET void scanCellAvx512(const Decider& d, std::size_t cell, int ny, int nz, bool fromScratch) {
+        const std::uint32_t* block = grid_.block(cell);
         const std::uint32_t count = block[0];
+        const std::size_t first = cell * mirror_.stride + 1;  // slot 1: the first member
         const Vec3& L = sys_.boundary->length();
-        const double* base = &centre_.data()->x;
         const __m512d cx = _mm512_set1_pd(d.x), cy = _mm512_set1_pd(d.y), cz = _mm512_set1_pd(d.z), t = _mm512_set1_pd(d.t);
         const __m512d shiftY = _mm512_set1_pd(ny * L.y()), shiftZ = _mm512_set1_pd(nz * L.z()),
                       shiftX = _mm512_set1_pd(ny * d.slide);
         const __m512d cutoff = _mm512_set1_pd(cutoff_), cutoff2 = _mm512_set1_pd(cutoff2_), rate = _mm512_set1_pd(rate_),
                       window = _mm512_set1_pd(window_), half = _mm512_set1_pd(0.5), Lx = _mm512_set1_pd(L.x()),
+                      inverseLx = _mm512_set1_pd(inverseLx_),
                       zero = _mm512_setzero_pd();
         const __m256i self = _mm256_set1_epi32(int(d.i));
         alignas(32) std::uint32_t ids[8];
@@ -392,18 +396,17 @@ private:
             const __mmask8 loaded = __mmask8((1u << lanes) - 1);
             const __m256i j = _mm256_maskz_loadu_epi32(loaded, block + 1 + k);
             const __mmask8 live = _mm256_mask_cmpneq_epi32_mask(loaded, j, self);
-            const __m256i slot = _mm256_add_epi32(_mm256_slli_epi32(j, 2), j);  // 5 doubles per centre
-#define RICOCHET_FIELD(f) _mm512_mask_i32gather_pd(zero, live, slot, base + (f), 8)
-            const __m512d ey = _mm512_sub_pd(_mm512_sub_pd(cy, RICOCHET_FIELD(1)), shiftY);
-            const __m512d ez = _mm512_sub_pd(_mm512_sub_pd(cz, RICOCHET_FIELD(2)), shiftZ);
+#define RICOCHET_FIELD(f) _mm512_maskz_loadu_pd(live, mirror_.f.data() + first + k)
+            const __m512d ey = _mm512_sub_pd(_mm512_sub_pd(cy, RICOCHET_FIELD(y)), shiftY);
+            const __m512d ez = _mm512_sub_pd(_mm512_sub_pd(cz, RICOCHET_FIELD(z)), shiftZ);
             const __mmask8 near = _mm512_mask_cmp_pd_mask(_mm512_mask_cmp_pd_mask(live, _mm512_abs_pd(ey), cutoff, _CMP_LT_OQ),
                                                           _mm512_abs_pd(ez), cutoff, _CMP_LT_OQ);
             if (!near) continue;
-            const __m512d xj = _mm512_add_pd(RICOCHET_FIELD(0), _mm512_mul_pd(RICOCHET_FIELD(4), _mm512_sub_pd(t, RICOCHET_FIELD(3))));
+            const __m512d xj = _mm512_add_pd(RICOCHET_FIELD(x), _mm512_mul_pd(RICOCHET_FIELD(drift), _mm512_sub_pd(t, RICOCHET_FIELD(since))));
 #undef RICOCHET_FIELD
             const __m512d exRaw = _mm512_sub_pd(_mm512_sub_pd(cx, xj), shiftX);
             const __m512d sweep = _mm512_mul_pd(_mm512_mul_pd(rate, ey), window);
-            const __m512d nx = _mm512_maskz_roundscale_pd(__mmask8(0xff), _mm512_div_pd(_mm512_add_pd(exRaw, _mm512_mul_pd(half, sweep)), Lx),
+            const __m512d nx = _mm512_maskz_roundscale_pd(__mmask8(0xff), _mm512_mul_pd(_mm512_add_pd(exRaw, _mm512_mul_pd(half, sweep)), inverseLx),
                                                           _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);  // as std::rint
             const __m512d ex = _mm512_sub_pd(exRaw, _mm512_mul_pd(nx, Lx)), exEnd = _mm512_add_pd(ex, sweep);
             const __mmask8 crosses = _mm512_cmp_pd_mask(ex, zero, _CMP_GT_OQ) ^ _mm512_cmp_pd_mask(exEnd, zero, _CMP_GT_OQ);
@@ -453,7 +456,31 @@ private:
     void placeCentre(std::uint32_t i, const Vec3& r, double now) {
         centre_[i] = {r.x(), r.y(), r.z(), now, driftAt(r.y())};
         faceFree_[i] = facesOutOfReach(centre_[i]);
+        const std::uint32_t oldCell = grid_.cellOf(i), oldSlot = grid_.slot(i), oldCapacity = grid_.capacity();
         grid_.move(i, gridCell(centre_[i]));
+        if (grid_.capacity() != oldCapacity) return mirrorAll();  // the grid was laid out anew
+        // The old cell's last member took i's slot; i is in its (maybe new) slot.
+        const std::uint32_t* old = grid_.block(oldCell);
+        if (oldSlot <= old[0]) mirrorSlot(oldCell, oldSlot, old[oldSlot]);
+        mirrorSlot(grid_.cellOf(i), grid_.slot(i), i);
+    }
+
+    /// The centres' fields laid out as the grid's blocks (slot s of cell c at c * stride + s), so that a scan
+    /// loads each field of a cell's members as one vector instead of gathering them by id.
+    struct Mirror {
+        std::vector<double> x, y, z, since, drift;
+        std::size_t stride = 0;
+    };
+    void mirrorAll() {
+        mirror_.stride = grid_.capacity() + 1;
+        const std::size_t size = grid_.size() * mirror_.stride + CellGrid::kReadAhead;
+        for (auto* field : {&mirror_.x, &mirror_.y, &mirror_.z, &mirror_.since, &mirror_.drift}) field->assign(size, 0.0);
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) mirrorSlot(grid_.cellOf(i), grid_.slot(i), i);
+    }
+    void mirrorSlot(std::size_t cell, std::uint32_t slot, std::uint32_t i) {
+        const std::size_t k = cell * mirror_.stride + slot;
+        const Centre& c = centre_[i];
+        mirror_.x[k] = c.x, mirror_.y[k] = c.y, mirror_.z[k] = c.z, mirror_.since[k] = c.since, mirror_.drift[k] = c.drift;
     }
 
     /// Whether i (rather than j) decides about the pair: the one rebuilt last; the higher id at a tie.
@@ -533,6 +560,7 @@ private:
     double shell_, strainWindow_;
     bool simd_, vectorised_;  ///< simd: the parameter; vectorised: and the processor has AVX-512
     double rate_ = 1, window_ = 1;  ///< strain rate; window length in time
+    double inverseLx_ = 1;
     double cutoff_ = 0, cutoff2_ = 0, exitRadius2_ = 0;
     // Per particle (saved): its list centre and the sequence number of its last rebuild.
     std::vector<Centre> centre_;
@@ -542,6 +570,7 @@ private:
     std::vector<std::uint64_t> loadedRebuilt_;
     bool built_ = false;
     CellGrid grid_;  ///< of the centres in sheared coordinates (xi, y, z)
+    Mirror mirror_;
     double gridCut_ = 0, gridTime_ = 0;  ///< when the grid was cut; the time at which xi is a centre's x
     // Lists: particle i's neighbours are entries_[i * capacity_ + k], k < length_[i] (id and image packed).
     // gather() may bring the x images across the sliding boundary up to date in place: entries_ and imageEpoch_
