@@ -8,6 +8,12 @@ namespace ricochet {
 
 namespace {
 constexpr std::uint32_t kAbsent = std::numeric_limits<std::uint32_t>::max();
+/// Mistuned: per scan, the current bucket's entries read (by the scan, or by ordered inserts into a sorted
+/// current bucket) exceed kCrowded on average (a tuned queue reads about 2), or more than kSparse empty
+/// buckets are skipped (a tuned queue: about 1).
+constexpr std::uint64_t kCrowded = 4, kSparse = 16;
+/// A new width must differ from the old one by more than this factor to be worth re-spreading the entries.
+constexpr double kWorthwhile = 2;
 }
 
 void EventQueue::reset(std::uint32_t size, double start, double width, std::uint32_t buckets) {
@@ -21,6 +27,8 @@ void EventQueue::reset(std::uint32_t size, double start, double width, std::uint
     count_ = 0;
     cachedTop_ = kNone;
     currentSorted_ = false;
+    periodScans_ = periodScanned_ = periodSkipped_ = 0;
+    checkEvery_ = std::max<std::uint64_t>(size, 1024);
 }
 
 std::uint32_t EventQueue::bucketOf(double time) const {
@@ -35,7 +43,8 @@ void EventQueue::link(std::uint32_t id, std::uint32_t b) {
     if (b == current_ && currentSorted_) {  // keep the sorted current bucket sorted
         nodes_[id].bucket = b;
         std::int32_t before = kNone, after = head_[b];
-        while (after != kNone && this->before(std::uint32_t(after), id)) before = after, after = nodes_[after].next;
+        while (after != kNone && this->before(std::uint32_t(after), id))
+            before = after, after = nodes_[after].next, ++periodScanned_;  // a scan too, for the tuning
         nodes_[id].prev = before;
         nodes_[id].next = after;
         if (before != kNone) nodes_[before].next = std::int32_t(id);
@@ -98,9 +107,11 @@ void EventQueue::advanceWindow() {
 
 std::uint32_t EventQueue::top() {
     if (cachedTop_ != kNone) return std::uint32_t(cachedTop_);
+    if (++periodScans_ >= checkEvery_) retuneIfMistuned();
     while (head_[current_] == kNone) {
         if (current_ + 1 < nBuckets_) {
             ++current_;
+            ++periodSkipped_;
             currentSorted_ = false;
             continue;
         }
@@ -120,7 +131,10 @@ std::uint32_t EventQueue::top() {
         std::uint32_t length = 1;
         for (std::int32_t k = nodes_[best].next; k != kNone; k = nodes_[k].next, ++length)
             if (before(std::uint32_t(k), std::uint32_t(best))) best = k;
+        periodScanned_ += length;
         if (length > 32) sortCurrent();  // the head is then `best`
+    } else {
+        ++periodScanned_;
     }
     cachedTop_ = best;
     return std::uint32_t(best);
@@ -140,6 +154,53 @@ void EventQueue::sortCurrent() {
     nodes_[previous].next = kNone;
     head_[current_] = scratch_.front();
     currentSorted_ = true;
+}
+
+void EventQueue::retuneIfMistuned() {
+    const bool crowded = periodScanned_ > kCrowded * periodScans_, sparse = periodSkipped_ > kSparse * periodScans_;
+    periodScans_ = periodScanned_ = periodSkipped_ = 0;
+    if (!crowded && !sparse) return;
+    const double width = widthFromFront();
+    if (crowded ? width * kWorthwhile < width_ : width > kWorthwhile * width_) return respread(width);
+    // The rule does not help here (events clustered in time, say): look again less and less often.
+    checkEvery_ *= 2;
+}
+
+double EventQueue::earliestKey() const {
+    double earliest = INFINITY;
+    for (const Node& node : nodes_)
+        if (node.bucket != kAbsent) earliest = std::min(earliest, node.key);
+    return earliest;
+}
+
+double EventQueue::widthFromFront() const {
+    // The rule of Scheduler::tuneQueue: a bucket near the front should hold about one entry, and the k-th
+    // earliest of the pending entries lies about k bucket widths ahead (k = 1/16 of them).
+    const double earliest = earliestKey();
+    std::vector<double> ahead;
+    ahead.reserve(count_);
+    for (const Node& node : nodes_)
+        if (node.bucket != kAbsent && std::isfinite(node.key)) ahead.push_back(node.key - earliest);
+    if (ahead.empty()) return width_;
+    const std::size_t k = std::max<std::size_t>(1, ahead.size() / 16);
+    std::nth_element(ahead.begin(), ahead.begin() + std::ptrdiff_t(k - 1), ahead.end());
+    const double front = ahead[k - 1];
+    return front > 0 && std::isfinite(front) ? front / double(k) : width_;
+}
+
+void EventQueue::respread(double width) {
+    // A new window from the earliest entry on, as advanceWindow() starts one (an update before it, down to
+    // the last popped time, goes to the current bucket).
+    const double earliest = earliestKey();
+    width_ = width;
+    invWidth_ = 1.0 / width_;
+    start_ = std::isfinite(earliest) ? earliest : start_;
+    current_ = 0;
+    currentSorted_ = false;
+    cachedTop_ = kNone;
+    head_.assign(nBuckets_ + 1, kNone);
+    for (std::uint32_t id = 0; id < nodes_.size(); ++id)
+        if (nodes_[id].bucket != kAbsent) link(id, bucketOf(nodes_[id].key));
 }
 
 }  // namespace ricochet

@@ -280,6 +280,35 @@ BOOST_AUTO_TEST_CASE(reset_for_retuning_preserves_the_order) {
     BOOST_TEST(q.buckets() == 1000u);
 }
 
+/// Pops and re-inserts like a run at a steady event rate: each popped id moves 0..2 time units on, and
+/// another id (a partner) moves too. Returns the queue's width at the end.
+double steadySession(Checked& c, int pops, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_int_distribution<std::uint32_t> pick(0, c.n() - 1);
+    std::uniform_real_distribution<double> u(0.0, 2.0);
+    for (std::uint32_t i = 0; i < c.n(); ++i) c.update(i, u(rng));
+    for (int k = 0; k < pops; ++k) {
+        const std::uint32_t id = c.top();
+        const double t = c.queue().time(id);
+        c.setLastPopped(t);
+        c.update(id, t + u(rng));
+        c.update(pick(rng), t + u(rng));
+    }
+    return c.queue().width();
+}
+
+BOOST_AUTO_TEST_CASE(a_mistuned_queue_retunes_itself_and_keeps_the_order) {
+    // 2000 entries over 2 time units: a bucket of 1e-3 holds about one. One of 10 holds them all (crowded),
+    // one of 1e-8 leaves nearly all buckets empty (sparse); after a few thousand pops both are re-tuned.
+    Checked crowded(2000, 0.0, 10.0, 4000);
+    BOOST_TEST(steadySession(crowded, 8000, 5) < 0.1);
+    Checked sparse(2000, 0.0, 1e-8, 4000);
+    BOOST_TEST(steadySession(sparse, 8000, 6) > 1e-6);
+    // A tuned one is left alone.
+    Checked tuned(2000, 0.0, 1e-3, 4000);
+    BOOST_TEST(steadySession(tuned, 8000, 7) == 1e-3);
+}
+
 BOOST_AUTO_TEST_CASE(degenerate_tunings_are_sanitised) {
     for (double width : {0.0, -1.0, kInf, std::nan("")}) {
         EventQueue q;

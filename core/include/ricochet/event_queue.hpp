@@ -5,6 +5,10 @@
 //
 // Order is exact and independent of the tuning: entries are popped by (time, id), because the bucket index
 // is a monotonic function of time. That is what makes a continued run identical to an uninterrupted one.
+//
+// The width the owner chooses suits the entries pending at that moment (a fresh lattice, say), not always
+// those of later on: the queue watches the scans of its current bucket and, if they stay long (or the
+// buckets it skips stay many), re-tunes itself by the owner's rule, at most once per size() scans.
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +36,10 @@ private:
     void unlink(std::uint32_t id);
     void advanceWindow();
     void sortCurrent();
+    void retuneIfMistuned();
+    double earliestKey() const;
+    double widthFromFront() const;
+    void respread(double width);
     bool before(std::uint32_t a, std::uint32_t b) const {
         const double ka = nodes_[a].key, kb = nodes_[b].key;
         return ka < kb || (ka == kb && a < b);
@@ -52,6 +60,8 @@ private:
     /// same time, e.g. a fresh start: otherwise popping m of them costs m^2/2), kept by ordered inserts.
     bool currentSorted_ = false;
     std::vector<std::int32_t> scratch_;
+    // Self-tuning: over a period of scans, the entries scanned and the empty buckets skipped.
+    std::uint64_t periodScans_ = 0, periodScanned_ = 0, periodSkipped_ = 0, checkEvery_ = 1024;
 };
 
 }  // namespace ricochet
