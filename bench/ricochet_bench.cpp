@@ -3,6 +3,7 @@
 //   ricochet_bench [--cells N | --cells NX,NY,NZ] [--density n] [--phi packing_fraction]
 //                  [--collisions C] [--equilibrate E] [--per-particle] [--order shuffled|lattice]
 //                  [--no-output] [--repeat R] [--seed S] [--neighbourhood TYPE[:param=value,...]]
+//                  [--alpha A] [--shear-rate G]
 //
 // The state is 4*NX*NY*NZ particles on an FCC lattice (apps/ricochet/generate.hpp). It is equilibrated for
 // E collisions (default 5 per particle), then the same Scheduler runs C more collisions (default 20 per particle,
@@ -12,6 +13,10 @@
 // --order shuffled (default) gives the particles random ids before the start, which is what ids look like
 // after a long run (particles diffuse, ids do not); --order lattice keeps the lattice order, in which
 // neighbours have neighbouring ids (an optimistic, cache-friendly case).
+//
+// --alpha and --shear-rate make the start as `ricochet init` does (inelastic; Lees-Edwards, SLLOD and the
+// Shear output), e.g. the sheared reference case:
+//   ricochet_bench --cells 72,5,5 --density 0.9 --alpha 0.4 --shear-rate 1 --equilibrate 150 --collisions 140 --per-particle
 #include "generate.hpp"
 
 #include "ricochet/results.hpp"
@@ -50,7 +55,8 @@ double cpuSeconds() {
     std::fprintf(status ? stderr : stdout,
                  "usage: ricochet_bench [--cells N|NX,NY,NZ] [--density n | --phi f] [--collisions C]\n"
                  "                      [--equilibrate E] [--per-particle] [--order shuffled|lattice]\n"
-                 "                      [--no-output] [--repeat R] [--seed S] [--neighbourhood TYPE[:param=value,...]]\n");
+                 "                      [--no-output] [--repeat R] [--seed S] [--neighbourhood TYPE[:param=value,...]]\n"
+                 "                      [--alpha A] [--shear-rate G]\n");
     std::exit(status);
 }
 
@@ -90,6 +96,8 @@ int main(int argc, char** argv) {
         else if (a == "--repeat") repeat = std::max(1, std::atoi(value().c_str()));
         else if (a == "--neighbourhood") neighbourhood = value();
         else if (a == "--seed") spec.seed = std::strtoull(value().c_str(), nullptr, 10);
+        else if (a == "--alpha") spec.alpha = std::atof(value().c_str());
+        else if (a == "--shear-rate") spec.shearRate = std::atof(value().c_str());
         else usage(2);
     }
 
@@ -104,9 +112,12 @@ int main(int argc, char** argv) {
     if (!outputs) sys.outputs.clear();
     if (!neighbourhood.empty()) addPluginSpec(sys, "Neighbourhood", neighbourhood);
 
-    std::printf("# N = %zu, n sigma^3 = %.6g (phi = %.4g), order %s, outputs %s, neighbourhood %s\n", sys.size(),
-                sys.numberDensity(), sys.numberDensity() * M_PI / 6, shuffled ? "shuffled" : "lattice",
-                outputs ? "Thermo" : "none", sys.neighbourhood->type().c_str());
+    std::string outputNames;
+    for (const auto& o : sys.outputs) outputNames += (outputNames.empty() ? "" : ",") + o->type();
+    std::printf("# N = %zu, n sigma^3 = %.6g (phi = %.4g), alpha %g, shear rate %g, order %s, outputs %s, neighbourhood %s\n",
+                sys.size(), sys.numberDensity(), sys.numberDensity() * M_PI / 6, spec.alpha, spec.shearRate,
+                shuffled ? "shuffled" : "lattice", outputNames.empty() ? "none" : outputNames.c_str(),
+                sys.neighbourhood->type().c_str());
     // One scheduler throughout: a fresh one would rebuild cells from positions, and the particles that sit
     // exactly on a face then all cross at once (a start-up burst that is not what a long run costs).
     // Its collision and event counts accumulate over run() calls (a stop is counted from the call), so each

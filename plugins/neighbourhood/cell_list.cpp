@@ -78,7 +78,7 @@ public:
         // The 27 cells around i's own, as nine runs of three cells along x (across a sliding boundary: strips).
         // The cells are listed first, then copied out through plain pointers: appending to two vectors one
         // by one costs more than the predictions (a byte store may alias the vectors' own pointers, so every
-        // append reloads them). Each partner's record is prefetched for the interaction.
+        // append reloads them).
         CellRef cells[9 * (3 + kStripSlack)];
         int count = 0, own = -1;
         int k[3];
@@ -241,8 +241,8 @@ private:
         }
         dst[ownStart + grid_.slot(i) - 1] = dst[n - 1];
         --n;
-        const Particle* particles = sys_.particles.data();
-        for (std::uint32_t k = 0; k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(dst[k]));  // for the interaction
+        // No prefetch of the partners' records here (unlike NeighbourList): a pass over the candidates for it
+        // cost more than it saved (-5 % in the sheared reference case, measured).
         out.view(dst, n);
     }
 
