@@ -7,7 +7,6 @@
 namespace ricochet {
 
 namespace {
-constexpr std::uint32_t kAbsent = std::numeric_limits<std::uint32_t>::max();
 /// Mistuned: per scan, the current bucket's entries read (by the scan, or by ordered inserts into a sorted
 /// current bucket) exceed kCrowded on average (a tuned queue reads about 2), or more than kSparse empty
 /// buckets are skipped (a tuned queue: about 1).
@@ -17,7 +16,7 @@ constexpr double kWorthwhile = 2;
 }
 
 void EventQueue::reset(std::uint32_t size, double start, double width, std::uint32_t buckets) {
-    nodes_.assign(size, Node{INFINITY, kNone, kNone, kAbsent});
+    nodes_.assign(size, Node{INFINITY, kNone, kAbsent});
     nBuckets_ = buckets < 1 ? 1 : buckets;
     head_.assign(nBuckets_ + 1, kNone);
     start_ = start;
@@ -41,7 +40,6 @@ std::uint32_t EventQueue::bucketOf(double time) const {
 
 void EventQueue::link(std::uint32_t id, std::uint32_t b) {
     if (b == current_ && currentSorted_) {  // keep the sorted current bucket sorted
-        nodes_[id].bucket = b;
         std::int32_t before = kNone, after = head_[b];
         while (after != kNone && this->before(std::uint32_t(after), id))
             before = after, after = nodes_[after].next, ++periodScanned_;  // a scan too, for the tuning
@@ -53,7 +51,6 @@ void EventQueue::link(std::uint32_t id, std::uint32_t b) {
         return;
     }
     Node& node = nodes_[id];
-    node.bucket = b;
     node.prev = kNone;
     node.next = head_[b];
     if (head_[b] != kNone) nodes_[head_[b]].prev = std::int32_t(id);
@@ -63,19 +60,19 @@ void EventQueue::link(std::uint32_t id, std::uint32_t b) {
 void EventQueue::unlink(std::uint32_t id) {
     Node& node = nodes_[id];
     if (node.prev != kNone) nodes_[node.prev].next = node.next;
-    else head_[node.bucket] = node.next;
+    else head_[bucketOf(node.key)] = node.next;
     if (node.next != kNone) nodes_[node.next].prev = node.prev;
-    node.bucket = kAbsent;
+    node.prev = kAbsent;
 }
 
 void EventQueue::update(std::uint32_t id, double time) {
-    if (nodes_[id].bucket != kAbsent) unlink(id);
+    if (queued(id)) unlink(id);
     else ++count_;
     nodes_[id].key = time;
     std::uint32_t b = bucketOf(time);
     link(id, b);
     if (cachedTop_ == std::int32_t(id)) cachedTop_ = kNone;
-    else if (cachedTop_ != kNone && nodes_[cachedTop_].bucket == nBuckets_) {
+    else if (cachedTop_ != kNone && bucketOf(nodes_[cachedTop_].key) == nBuckets_) {
         // The cached top sits at +infinity in the overflow: any finite entry may now win, in any bucket.
         if (b != nBuckets_) cachedTop_ = kNone;
         else if (before(id, std::uint32_t(cachedTop_))) cachedTop_ = std::int32_t(id);
@@ -83,7 +80,7 @@ void EventQueue::update(std::uint32_t id, double time) {
 }
 
 void EventQueue::erase(std::uint32_t id) {
-    if (nodes_[id].bucket == kAbsent) return;
+    if (!queued(id)) return;
     unlink(id);
     --count_;
     if (cachedTop_ == std::int32_t(id)) cachedTop_ = kNone;
@@ -169,7 +166,7 @@ void EventQueue::retuneIfMistuned() {
 double EventQueue::earliestKey() const {
     double earliest = INFINITY;
     for (const Node& node : nodes_)
-        if (node.bucket != kAbsent) earliest = std::min(earliest, node.key);
+        if (node.prev != kAbsent) earliest = std::min(earliest, node.key);
     return earliest;
 }
 
@@ -180,7 +177,7 @@ double EventQueue::widthFromFront() const {
     std::vector<double> ahead;
     ahead.reserve(count_);
     for (const Node& node : nodes_)
-        if (node.bucket != kAbsent && std::isfinite(node.key)) ahead.push_back(node.key - earliest);
+        if (node.prev != kAbsent && std::isfinite(node.key)) ahead.push_back(node.key - earliest);
     if (ahead.empty()) return width_;
     const std::size_t k = std::max<std::size_t>(1, ahead.size() / 16);
     std::nth_element(ahead.begin(), ahead.begin() + std::ptrdiff_t(k - 1), ahead.end());
@@ -200,7 +197,7 @@ void EventQueue::respread(double width) {
     cachedTop_ = kNone;
     head_.assign(nBuckets_ + 1, kNone);
     for (std::uint32_t id = 0; id < nodes_.size(); ++id)
-        if (nodes_[id].bucket != kAbsent) link(id, bucketOf(nodes_[id].key));
+        if (queued(id)) link(id, bucketOf(nodes_[id].key));
 }
 
 }  // namespace ricochet

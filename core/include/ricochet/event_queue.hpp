@@ -31,6 +31,7 @@ public:
 
 private:
     static constexpr std::int32_t kNone = -1;
+    static constexpr std::int32_t kAbsent = -2;  ///< the prev of an id not in the queue
     std::uint32_t bucketOf(double time) const;
     void link(std::uint32_t id, std::uint32_t bucket);
     void unlink(std::uint32_t id);
@@ -45,12 +46,14 @@ private:
         return ka < kb || (ka == kb && a < b);
     }
 
-    /// Everything about one id in one place: an update touches one cache line, not four.
-    struct Node {
+    /// Everything about one id in one place, 16 bytes: an update touches one cache line, never two. Its
+    /// bucket is not stored: a queued node is always in bucketOf(key) (the clamp to current_ included, as
+    /// buckets before current_ are empty; advanceWindow and respread re-link every node they move).
+    struct alignas(16) Node {
         double key;
-        std::int32_t next, prev;
-        std::uint32_t bucket;  ///< or kAbsent
+        std::int32_t next, prev;  ///< prev: kAbsent if the id is not queued
     };
+    bool queued(std::uint32_t id) const { return nodes_[id].prev != kAbsent; }
     std::vector<Node> nodes_;
     std::vector<std::int32_t> head_;     ///< nBuckets_ + 1 lists; the last is the overflow
     double start_ = 0, width_ = 1, invWidth_ = 1;
