@@ -12,6 +12,8 @@ namespace ricochet {
 
 namespace {
 volatile std::sig_atomic_t gStopRequested = 0;
+/// The least multiple of `step` above `n`.
+std::uint64_t nextMultiple(std::uint64_t n, std::uint64_t step) { return (n / step + 1) * step; }
 std::string gStopReason;
 using Clock = std::chrono::steady_clock;
 }  // namespace
@@ -35,6 +37,7 @@ Scheduler::Scheduler(System& system) : sys_(system) {
     }
     // Rebasing is O(N); every 64 N events it costs under 2 % of one event each.
     rebaseEvery_ = 64 * std::max<std::uint64_t>(sys_.size(), 1024);
+    nextRebase_ = nextMultiple(sys_.events, rebaseEvery_);
     streams_ = sys_.dynamics->streams();
     sys_.neighbourhood->build();
     // The scheduler owns the pending events while it lives; exportEvents() hands them back.
@@ -250,7 +253,12 @@ void Scheduler::run(const StopCondition& stop, const std::function<void(const Pr
             ++runEvents_;
             executeParticleEvent(i);
         }
-        if (sys_.events % rebaseEvery_ == 0) rebase();
+        // At every multiple of rebaseEvery_ total events, so a continued run rebases where an uninterrupted one
+        // does (a counter, not a 64-bit division per event).
+        if (sys_.events >= nextRebase_) {
+            rebase();
+            nextRebase_ = nextMultiple(sys_.events, rebaseEvery_);
+        }
 
         if (progress && (runEvents_ & 0x3fff) == 0) {
             auto now = Clock::now();

@@ -72,7 +72,7 @@ private:
     std::vector<std::uint32_t> changed_;
     std::size_t nextSystem_ = SIZE_MAX;
     double nextSystemTime_ = INFINITY;
-    std::uint64_t rebaseEvery_ = 0;
+    std::uint64_t rebaseEvery_ = 0, nextRebase_ = 0;
     bool streams_ = true;
     bool started_ = false;
     std::uint64_t runCollisions_ = 0, runEvents_ = 0;
