@@ -41,11 +41,11 @@ public:
                          "Neighbour lists for Lees-Edwards shear whose spheres move with the streaming flow; leaving one's "
                          "sphere, the box or the list's time window is a particle event. Fastest for dense sheared "
                          "systems.")
-                .real("shell", "0.6", "sigma",
+                .real("shell", "0.5", "sigma",
                       "skin added to sigma_max: particles whose centres come within sigma_max + shell during the window "
                       "are neighbours",
                       1e-6, 10)
-                .real("strain_window", "0.3", "",
+                .real("strain_window", "0.8", "",
                       "strain (gamma_dot times time) over which a list stays valid: longer windows mean longer lists "
                       "and fewer rebuilds",
                       1e-3, 10)
