@@ -59,8 +59,14 @@ public:
     double slidingVelocity() const { return slidingVelocity_; }
     /// x displacement of the y+1 image at local time t, in [0, L_x).
     double offset(double t) const {
-        double d = std::fmod(offsetAtZero_ + slidingVelocity_ * t, length_.x());
-        return d < 0 ? d + length_.x() : d;
+        const double x = offsetAtZero_ + slidingVelocity_ * t, L = length_.x();
+        // Within two box lengths (local times are short: the clock is rebased), x - L is exact (Sterbenz) and
+        // equals fmod(x, L) bit for bit; fmod itself costs as much as a division, and this is asked for at
+        // every prediction in a sheared box.
+        if (x >= 0 && x < L) return x;
+        if (x >= L && x < 2 * L) return x - L;
+        const double d = std::fmod(x, L);
+        return d < 0 ? d + L : d;
     }
     /// Shifts dr = r_i - r_j and dv = v_i - v_j to the image (nx, ny, nz) of j, given the current offset.
     /// The one place where images are applied: predictions and collisions round identically.
