@@ -271,7 +271,6 @@ private:
         std::vector<std::uint32_t> member(sys_.size());
         for (std::uint32_t i = 0; i < sys_.size(); ++i) member[i] = grid_.cellOfPosition(centre_[i]);
         grid_.fill(member);
-        copyAllCellCentres();
     }
 
     /// Whether i (rather than j) decides about the pair: the one rebuilt last; the higher id at a tie.
@@ -377,8 +376,7 @@ private:
 
 #ifdef RICOCHET_AVX512
     /// visitCell with AppendWithinCutoff, 8 centres at a time: the same differences, image shifts (subtracting
-    /// +0 where visitCell subtracts nothing) and sums, so the same pairs are listed, in the same order. The
-    /// centres come from the cell's own rows (contiguous loads, not gathers from centre_ by id).
+    /// +0 where visitCell subtracts nothing) and sums, so the same pairs are listed, in the same order.
     RICOCHET_AVX512_TARGET void appendWithinAvx512(const AppendWithinCutoff& visit, int cell, int nx, int ny, int nz) const {
         const std::uint32_t i = visit.i;
         const std::uint32_t* block = grid_.block(std::size_t(cell));
@@ -386,13 +384,11 @@ private:
         const std::uint8_t image = ImageCode::pack(nx, ny, nz);
         const Vec3& ci = centre_[i];
         const Vec3& L = sys_.boundary->length();
-        const double* xs = cellCentresX(std::uint32_t(cell));
-        const double* ys = xs + cellPitch_;
-        const double* zs = ys + cellPitch_;
+        const double* base = centre_.data()->data();
         const __m512d cx = _mm512_set1_pd(ci.x()), cy = _mm512_set1_pd(ci.y()), cz = _mm512_set1_pd(ci.z());
         const __m512d sx = _mm512_set1_pd(nx ? nx * L.x() : 0.0), sy = _mm512_set1_pd(ny ? ny * L.y() : 0.0),
                       sz = _mm512_set1_pd(nz ? nz * L.z() : 0.0);
-        const __m512d cutoff2 = _mm512_set1_pd(cutoff2_);
+        const __m512d cutoff2 = _mm512_set1_pd(cutoff2_), zero = _mm512_setzero_pd();
         const __m256i self = _mm256_set1_epi32(int(i));
         alignas(32) std::uint32_t ids[8];
         for (std::uint32_t k = 0; k < count; k += 8) {
@@ -400,9 +396,10 @@ private:
             const __mmask8 loaded = __mmask8((1u << lanes) - 1);
             const __m256i j = _mm256_maskz_loadu_epi32(loaded, block + 1 + k);
             const __mmask8 live = _mm256_mask_cmpneq_epi32_mask(loaded, j, self);
-            const __m512d ex = _mm512_sub_pd(_mm512_sub_pd(cx, _mm512_maskz_loadu_pd(live, xs + k)), sx);
-            const __m512d ey = _mm512_sub_pd(_mm512_sub_pd(cy, _mm512_maskz_loadu_pd(live, ys + k)), sy);
-            const __m512d ez = _mm512_sub_pd(_mm512_sub_pd(cz, _mm512_maskz_loadu_pd(live, zs + k)), sz);
+            const __m256i slot = _mm256_add_epi32(_mm256_slli_epi32(j, 1), j);  // 3 doubles per centre
+            const __m512d ex = _mm512_sub_pd(_mm512_sub_pd(cx, _mm512_mask_i32gather_pd(zero, live, slot, base, 8)), sx);
+            const __m512d ey = _mm512_sub_pd(_mm512_sub_pd(cy, _mm512_mask_i32gather_pd(zero, live, slot, base + 1, 8)), sy);
+            const __m512d ez = _mm512_sub_pd(_mm512_sub_pd(cz, _mm512_mask_i32gather_pd(zero, live, slot, base + 2, 8)), sz);
             const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ex, ex), _mm512_mul_pd(ey, ey)), _mm512_mul_pd(ez, ez));
             const __mmask8 near = _mm512_mask_cmp_pd_mask(live, r2, cutoff2, _CMP_LT_OQ);
             if (!near) continue;
@@ -493,32 +490,7 @@ private:
     void moveCentre(std::uint32_t i, const Vec3& r) {
         centre_[i] = r;
         faceAxes_[i] = facesWithinReach(r);
-        const std::uint32_t from = grid_.cellOf(i), fromSlot = grid_.slot(i), capacity = grid_.capacity();
         grid_.move(i, grid_.cellOfPosition(r));
-        if (grid_.capacity() != capacity) return copyAllCellCentres();  // the grid was laid out anew
-        // Leaving a cell, i's slot went to the cell's last member (unless i was the last).
-        if (grid_.cellOf(i) != from && fromSlot <= grid_.block(from)[0]) copyCellCentre(grid_.block(from)[fromSlot]);
-        copyCellCentre(i);
-    }
-
-    // --- Centres by cell: a copy of centre_ in the grid's layout -------------------------------------
-    // A rebuild scans 27 cells of centres; read from centre_ by id, each one is a cache line of its own.
-    // Here cell c's centres are three rows (x, y, z) of cellPitch_ doubles, slot s of the cell's block at
-    // place s - 1, so a scan reads a few contiguous lines per cell.
-    double* cellCentresX(std::uint32_t cell) { return cellCentres_.data() + std::size_t(cell) * 3 * cellPitch_; }
-    const double* cellCentresX(std::uint32_t cell) const {
-        return cellCentres_.data() + std::size_t(cell) * 3 * cellPitch_;
-    }
-    void copyCellCentre(std::uint32_t i) {
-        double* x = cellCentresX(grid_.cellOf(i)) + (grid_.slot(i) - 1);
-        x[0] = centre_[i].x();
-        x[cellPitch_] = centre_[i].y();
-        x[2 * cellPitch_] = centre_[i].z();
-    }
-    void copyAllCellCentres() {
-        cellPitch_ = grid_.capacity();
-        cellCentres_.assign(grid_.size() * 3 * cellPitch_, 0.0);
-        for (std::uint32_t i = 0; i < centre_.size(); ++i) copyCellCentre(i);
     }
 
     System& sys_;
@@ -539,8 +511,6 @@ private:
     std::vector<Saved> loaded_;
     bool built_ = false;
     CellGrid grid_;  ///< of the centres
-    std::uint32_t cellPitch_ = 0;       ///< doubles per row of cellCentres_: the grid's capacity of a cell
-    std::vector<double> cellCentres_;  ///< centre_ by cell and slot (see cellCentresX)
     // Lists: particle i's neighbours are entries_[i * capacity_ + k], k < length_[i] (id and image packed).
     std::uint32_t capacity_ = 0;
     std::vector<std::uint32_t> length_, entries_;
