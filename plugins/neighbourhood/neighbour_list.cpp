@@ -13,6 +13,7 @@
 // rebuilt last (inside the box the criterion is symmetric to the last bit). Each particle's centre, the
 // sequence number of its last rebuild and its offset window are saved, and the lists are made from them.
 #include "cell_grid.hpp"
+#include "pair_lists.hpp"
 #include "../simd_support.hpp"
 #include "ricochet/registry.hpp"
 #include "ricochet/system.hpp"
@@ -72,8 +73,8 @@ public:
     }
 
     void gather(std::uint32_t i, double now, Candidates& out) const override {
-        const std::uint32_t n = length_[i];
-        const std::uint32_t* entries = entries_.data() + std::size_t(i) * capacity_;
+        const std::uint32_t n = lists_.length(i);
+        const std::uint32_t* entries = lists_.list(i);
         const Particle* particles = sys_.particles.data();
         if (sliding_ && inBoundaryRow(i)) return gatherAcrossSliding(i, now, out);
         // The list is handed over as it is; the partners' records are fetched while the rest of the
@@ -111,14 +112,12 @@ public:
         Particle& p = sys_.particles[i];
         p.streamTo(now);
         if (data != kRebuild) sys_.boundary->wrap(p, int(data / 2), data % 2 ? 1 : -1, now);
-        const std::uint32_t* list = entries_.data() + std::size_t(i) * capacity_;
-        previous_.assign(list, list + length_[i]);
-        length_[i] = 0;
+        lists_.startRebuild(i);
         moveCentre(i, p.r);
         rebuilt_[i] = ++lastRebuild_;
         window_[i] = sliding_ ? currentWindow(now) : 0;
         forEachNearbyCentre(i, AppendWithinCutoff{*this, i});
-        updatePartners(i);
+        lists_.updatePartners(i);
         return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
     }
 
@@ -160,8 +159,6 @@ private:
     /// than the 2^25 particles this allows.
     static constexpr int kImageBits = Candidates::kImageBits;
     static constexpr std::size_t kMaxParticles = Candidates::kMaxPackedId;
-    static constexpr std::uint32_t kSpare = 8;
-    static std::uint32_t entry(std::uint32_t j, std::uint8_t image) { return Candidates::pack(j, image); }
 
     struct Saved {
         Vec3 centre;
@@ -206,9 +203,9 @@ private:
     /// The x image of a partner across the sliding boundary depends on the offset now (kept modulo L_x, it
     /// jumps by L_x once in a while): it is taken afresh from the centres, which are within reach of each other.
     void gatherAcrossSliding(std::uint32_t i, double now, Candidates& out) const {
-        const std::uint32_t* entries = entries_.data() + std::size_t(i) * capacity_;
+        const std::uint32_t* entries = lists_.list(i);
         const double offset = sys_.boundary->offset(now), Lx = sys_.boundary->length().x();
-        for (std::uint32_t k = 0; k < length_[i]; ++k) {
+        for (std::uint32_t k = 0; k < lists_.length(i); ++k) {
             const std::uint32_t j = entries[k] >> kImageBits;
             std::uint8_t image = Candidates::imageOf(entries[k]);
             const int ny = ImageCode::ny(image);
@@ -279,25 +276,22 @@ private:
     }
 
     void buildAllLists() {
-        length_.assign(sys_.size(), 0);
-        capacity_ = 0;
+        std::vector<std::uint32_t> counts(sys_.size(), 0);
         for (int pass = 0; pass < 2; ++pass) {
             // Pass 0 counts, so that the longest list (with room for a few more) sets the capacity.
             for (std::uint32_t i = 0; i < sys_.size(); ++i)
                 forEachNearbyCentre(i, [&](std::uint32_t j, std::uint8_t image, double r2) {
                     if (!(r2 < cutoff2_) || !decides(i, j)) return;
                     if (pass == 0) {
-                        ++length_[i], ++length_[j];
+                        ++counts[i], ++counts[j];
                         return;
                     }
-                    append(i, j, image);
-                    append(j, i, mirrored(image));
+                    lists_.append(i, j, image);
+                    lists_.append(j, i, PairLists::mirrored(image));
                 });
             if (pass == 0) {
-                const std::uint32_t longest = length_.empty() ? 0 : *std::max_element(length_.begin(), length_.end());
-                capacity_ = (longest + kSpare + 3) & ~3u;
-                entries_.assign(std::size_t(sys_.size()) * capacity_, 0);
-                length_.assign(sys_.size(), 0);
+                const std::uint32_t longest = counts.empty() ? 0 : *std::max_element(counts.begin(), counts.end());
+                lists_.reset(sys_.size(), PairLists::capacityFor(longest));
             }
         }
     }
@@ -347,7 +341,7 @@ private:
         NeighbourList& list;
         std::uint32_t i;
         void operator()(std::uint32_t j, std::uint8_t image, double r2) const {
-            if (r2 < list.cutoff2_) list.append(i, j, image);
+            if (r2 < list.cutoff2_) list.lists_.append(i, j, image);
         }
     };
 
@@ -404,7 +398,7 @@ private:
             const __mmask8 near = _mm512_mask_cmp_pd_mask(live, r2, cutoff2, _CMP_LT_OQ);
             if (!near) continue;
             _mm256_store_si256(reinterpret_cast<__m256i*>(ids), j);
-            for (unsigned m = near; m; m &= m - 1) visit.list.append(i, ids[__builtin_ctz(m)], image);
+            for (unsigned m = near; m; m &= m - 1) visit.list.lists_.append(i, ids[__builtin_ctz(m)], image);
         }
     }
 #endif
@@ -418,62 +412,6 @@ private:
         return std::min(std::fabs(a), std::fabs(b));
     }
 
-    /// After i's list was rebuilt (its old one is in previous_), brings its partners' lists in line: most
-    /// partners stay (a particle moves shell/2 between rebuilds), so only those that left or arrived, or whose
-    /// image changed, are touched. Entry order within a list is irrelevant (a prediction is a minimum).
-    void updatePartners(std::uint32_t i) {
-        const std::uint32_t* now = entries_.data() + std::size_t(i) * capacity_;
-        const std::uint32_t n = length_[i];
-        matched_.assign(n, 0);
-        for (std::uint32_t old : previous_) {
-            const std::uint32_t j = Candidates::idOf(old);
-            std::uint32_t k = 0;
-            while (k < n && Candidates::idOf(now[k]) != j) ++k;
-            if (k == n) {
-                removeEntry(j, i);
-                continue;
-            }
-            matched_[k] = 1;
-            if (now[k] != old) replaceEntry(j, i, mirrored(Candidates::imageOf(now[k])));
-        }
-        for (std::uint32_t k = 0; k < n; ++k) {
-            if (matched_[k]) continue;
-            const std::uint32_t e = entries_[std::size_t(i) * capacity_ + k];  // append() may move the lists
-            append(Candidates::idOf(e), i, mirrored(Candidates::imageOf(e)));
-        }
-    }
-
-    std::uint32_t* findEntry(std::uint32_t owner, std::uint32_t j) {
-        std::uint32_t* list = entries_.data() + std::size_t(owner) * capacity_;
-        for (std::uint32_t s = 0; s < length_[owner]; ++s)
-            if (Candidates::idOf(list[s]) == j) return list + s;
-        return nullptr;
-    }
-    void removeEntry(std::uint32_t owner, std::uint32_t j) {
-        if (std::uint32_t* e = findEntry(owner, j)) *e = entries_[std::size_t(owner) * capacity_ + --length_[owner]];
-    }
-    void replaceEntry(std::uint32_t owner, std::uint32_t j, std::uint8_t image) {
-        if (std::uint32_t* e = findEntry(owner, j)) *e = entry(j, image);
-    }
-
-    void append(std::uint32_t i, std::uint32_t j, std::uint8_t image) {
-        if (length_[i] == capacity_) grow();
-        entries_[std::size_t(i) * capacity_ + length_[i]++] = entry(j, image);
-    }
-
-    /// A list is full: every list gets kSpare more places (rare: O(N)).
-    void grow() {
-        const std::uint32_t old = capacity_;
-        capacity_ += kSpare;
-        std::vector<std::uint32_t> entries(std::size_t(sys_.size()) * capacity_);
-        for (std::size_t i = 0; i < sys_.size(); ++i)
-            std::memcpy(&entries[i * capacity_], &entries_[i * old], length_[i] * sizeof(std::uint32_t));
-        entries_.swap(entries);
-    }
-
-    static std::uint8_t mirrored(std::uint8_t image) {
-        return ImageCode::pack(-ImageCode::nx(image), -ImageCode::ny(image), -ImageCode::nz(image));
-    }
 
     /// Axes (bit a for axis a) along which a particle centred at c may reach a face of the box before it
     /// leaves its bounding sphere. Along any other axis the sphere, even widened by another shell/2 (a margin
@@ -511,11 +449,7 @@ private:
     std::vector<Saved> loaded_;
     bool built_ = false;
     CellGrid grid_;  ///< of the centres
-    // Lists: particle i's neighbours are entries_[i * capacity_ + k], k < length_[i] (id and image packed).
-    std::uint32_t capacity_ = 0;
-    std::vector<std::uint32_t> length_, entries_;
-    std::vector<std::uint32_t> previous_;  ///< scratch of execute(): the list before the rebuild
-    std::vector<std::uint8_t> matched_;    ///< scratch of updatePartners()
+    PairLists lists_;
 };
 
 RICOCHET_REGISTER_PLUGIN(Neighbourhood, NeighbourList)

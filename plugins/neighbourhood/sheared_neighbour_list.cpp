@@ -22,6 +22,7 @@
 // Exact continuation: the centres (position, time placed) and the rebuild sequence are saved; the lists are
 // made from them. The grid is not saved: it changes which cells are searched, never which pairs are listed.
 #include "cell_grid.hpp"
+#include "pair_lists.hpp"
 #include "../simd_support.hpp"
 #include "ricochet/registry.hpp"
 #include "ricochet/system.hpp"
@@ -96,9 +97,9 @@ public:
     }
 
     void gather(std::uint32_t i, double now, Candidates& out) const override {
-        const std::uint32_t n = length_[i];
+        const std::uint32_t n = lists_.length(i);
         if (crossing_[i]) updateImages(i, now);
-        const std::uint32_t* entries = entries_.data() + std::size_t(i) * capacity_;
+        const std::uint32_t* entries = lists_.list(i);
         const Particle* particles = sys_.particles.data();
         // The partners' records are fetched while the rest of the prediction is computed.
         for (std::uint32_t k = 0; k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(entries[k]));
@@ -129,15 +130,13 @@ public:
         p.streamTo(now);
         if (data != kRebuild) sys_.boundary->wrap(p, int(data / 2), data % 2 ? 1 : -1, now);
         if ((now - gridCut_) * rate_ > kRegridStrain) regrid(now);
-        const std::uint32_t* list = entries_.data() + std::size_t(i) * capacity_;
-        previous_.assign(list, list + length_[i]);
-        length_[i] = 0;
+        lists_.startRebuild(i);
         crossing_[i] = 0;
         imageEpoch_[i] = kNoEpoch;
         placeCentre(i, p.r, now);
         rebuilt_[i] = ++lastRebuild_;
         scanFor(i, /*fromScratch=*/false);
-        updatePartners(i);
+        lists_.updatePartners(i, watchImages());
         return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
     }
 
@@ -183,7 +182,6 @@ public:
 private:
     static constexpr std::uint32_t kRebuild = 6;
     static constexpr std::size_t kMaxParticles = Candidates::kMaxPackedId;
-    static constexpr std::uint32_t kSpare = 8;
     /// The grid is re-cut (O(N)) when the strain since it was cut passes this: a search during a rebuild then
     /// reaches at most (1 + kRegridStrain + strain_window / 2) (sigma_max + shell) along xi.
     static constexpr double kRegridStrain = 0.1;
@@ -268,16 +266,16 @@ private:
     void updateImages(std::uint32_t i, double now) const {
         const std::int64_t epoch = epochAt(now);
         if (imageEpoch_[i] == epoch) return;
-        std::uint32_t* entries = entries_.data() + std::size_t(i) * capacity_;
+        std::uint32_t* entries = lists_.list(i);
         const double offset = sys_.boundary->offset(now), Lx = sys_.boundary->length().x();
         const double xi = xAt(centre_[i], now);
-        for (std::uint32_t k = 0; k < length_[i]; ++k) {
+        for (std::uint32_t k = 0; k < lists_.length(i); ++k) {
             const std::uint8_t image = Candidates::imageOf(entries[k]);
             const int ny = ImageCode::ny(image);
             if (ny == 0) continue;
             const std::uint32_t j = Candidates::idOf(entries[k]);
             const int nx = int(std::rint((xi - xAt(centre_[j], now) - ny * offset) / Lx));
-            entries[k] = entry(j, ImageCode::pack(nx, ny, ImageCode::nz(image)));
+            entries[k] = Candidates::pack(j, ImageCode::pack(nx, ny, ImageCode::nz(image)));
         }
         imageEpoch_[i] = epoch;
     }
@@ -369,8 +367,8 @@ private:
         });
     }
     void listPair(std::uint32_t i, std::uint32_t j, std::uint8_t image, bool both) {
-        append(i, j, image);
-        if (both) append(j, i, mirrored(image));
+        lists_.append(i, j, image, watchImages());
+        if (both) lists_.append(j, i, PairLists::mirrored(image), watchImages());
     }
 
 #ifdef RICOCHET_AVX512
@@ -490,71 +488,20 @@ private:
 
     /// Every list from scratch: each pair as its decider saw it.
     void buildAllLists() {
-        length_.assign(sys_.size(), 0);
         crossing_.assign(sys_.size(), 0);
         imageEpoch_.assign(sys_.size(), kNoEpoch);
-        if (capacity_ == 0) capacity_ = kSpare;
-        entries_.assign(std::size_t(sys_.size()) * capacity_, 0);
+        lists_.reset(sys_.size(), std::max(lists_.capacity(), PairLists::kSpare));  // grows as needed
         for (std::uint32_t i = 0; i < sys_.size(); ++i) scanFor(i, /*fromScratch=*/true);
     }
 
-    /// After i's list was rebuilt (its old one is in previous_), brings its partners' lists in line, touching
-    /// only those that left, arrived or changed image. Entry order within a list is irrelevant.
-    void updatePartners(std::uint32_t i) {
-        const std::uint32_t n = length_[i];
-        matched_.assign(n, 0);
-        for (std::uint32_t old : previous_) {
-            const std::uint32_t j = Candidates::idOf(old);
-            const std::uint32_t* now = entries_.data() + std::size_t(i) * capacity_;
-            std::uint32_t k = 0;
-            while (k < n && Candidates::idOf(now[k]) != j) ++k;
-            if (k == n) {
-                removeEntry(j, i);
-                continue;
-            }
-            matched_[k] = 1;
-            if (now[k] != old) replaceEntry(j, i, mirrored(Candidates::imageOf(now[k])));
+    /// Watches list writes: an entry across the sliding boundary carries the decider's epoch.
+    struct WatchImages {
+        ShearedNeighbourList& list;
+        void operator()(std::uint32_t owner, std::uint8_t image) const {
+            if (ImageCode::ny(image) != 0) list.noteEpoch(owner, list.decisionEpoch_);
         }
-        for (std::uint32_t k = 0; k < n; ++k) {
-            if (matched_[k]) continue;
-            const std::uint32_t e = entries_[std::size_t(i) * capacity_ + k];  // append() may move the lists
-            append(Candidates::idOf(e), i, mirrored(Candidates::imageOf(e)));
-        }
-    }
-
-    static std::uint32_t entry(std::uint32_t j, std::uint8_t image) { return Candidates::pack(j, image); }
-    static std::uint8_t mirrored(std::uint8_t image) {
-        return ImageCode::pack(-ImageCode::nx(image), -ImageCode::ny(image), -ImageCode::nz(image));
-    }
-    std::uint32_t* findEntry(std::uint32_t owner, std::uint32_t j) {
-        std::uint32_t* list = entries_.data() + std::size_t(owner) * capacity_;
-        for (std::uint32_t s = 0; s < length_[owner]; ++s)
-            if (Candidates::idOf(list[s]) == j) return list + s;
-        return nullptr;
-    }
-    void removeEntry(std::uint32_t owner, std::uint32_t j) {
-        if (std::uint32_t* e = findEntry(owner, j)) *e = entries_[std::size_t(owner) * capacity_ + --length_[owner]];
-    }
-    void replaceEntry(std::uint32_t owner, std::uint32_t j, std::uint8_t image) {
-        if (std::uint32_t* e = findEntry(owner, j)) {
-            *e = entry(j, image);
-            if (ImageCode::ny(image) != 0) noteEpoch(owner, decisionEpoch_);
-        }
-    }
-    void append(std::uint32_t i, std::uint32_t j, std::uint8_t image) {
-        if (length_[i] == capacity_) grow();
-        entries_[std::size_t(i) * capacity_ + length_[i]++] = entry(j, image);
-        if (ImageCode::ny(image) != 0) noteEpoch(i, decisionEpoch_);
-    }
-    /// A list is full: every list gets kSpare more places (rare: O(N)).
-    void grow() {
-        const std::uint32_t old = capacity_;
-        capacity_ += kSpare;
-        std::vector<std::uint32_t> entries(std::size_t(sys_.size()) * capacity_);
-        for (std::size_t i = 0; i < sys_.size(); ++i)
-            std::copy_n(&entries_[i * old], length_[i], &entries[i * capacity_]);
-        entries_.swap(entries);
-    }
+    };
+    WatchImages watchImages() { return {*this}; }
 
     System& sys_;
     double shell_, strainWindow_;
@@ -572,18 +519,13 @@ private:
     CellGrid grid_;  ///< of the centres in sheared coordinates (xi, y, z)
     Mirror mirror_;
     double gridCut_ = 0, gridTime_ = 0;  ///< when the grid was cut; the time at which xi is a centre's x
-    // Lists: particle i's neighbours are entries_[i * capacity_ + k], k < length_[i] (id and image packed).
-    // gather() may bring the x images across the sliding boundary up to date in place: entries_ and imageEpoch_
-    // are mutable.
-    std::uint32_t capacity_ = 0;
-    std::vector<std::uint32_t> length_;
-    mutable std::vector<std::uint32_t> entries_;
+    // gather() may bring the x images across the sliding boundary up to date in place: the lists and
+    // imageEpoch_ are mutable.
+    mutable PairLists lists_;
     std::vector<std::uint8_t> crossing_;  ///< i's list may hold partners across the sliding boundary
     mutable std::vector<std::int64_t> imageEpoch_;  ///< the offset epoch of those partners' x images (or none, mixed)
     std::int64_t decisionEpoch_ = 0;  ///< the epoch of the decider whose pairs are being listed
     std::vector<std::uint8_t> faceFree_;  ///< per particle: axes whose faces it cannot reach before it rebuilds
-    std::vector<std::uint32_t> previous_;  ///< scratch of execute(): the list before the rebuild
-    std::vector<std::uint8_t> matched_;    ///< scratch of updatePartners()
 };
 
 RICOCHET_REGISTER_PLUGIN(Neighbourhood, ShearedNeighbourList)

@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace ricochet::test {
 
@@ -30,5 +31,20 @@ std::string firstDifference(const std::string& a, const std::string& b);
 void runAndExport(System& system, const StopCondition& stop);
 /// Collisions-only stop condition.
 StopCondition collisions(std::uint64_t n);
+
+/// Runs make()'s system in pieces of the given numbers of collisions, each saved to dir/name.K.xml and the next
+/// loaded from it; returns the last file's bytes, to compare with a run in one piece.
+template <class Make>
+std::string runInPieces(const std::string& dir, Make make, const std::vector<std::uint64_t>& pieces, const std::string& name) {
+    auto sys = make();
+    std::string path;
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+        runAndExport(*sys, collisions(pieces[k]));
+        path = dir + "/" + name + "." + std::to_string(k) + ".xml";
+        saveState(*sys, path);
+        if (k + 1 < pieces.size()) sys = loadState(path);
+    }
+    return readFile(path);
+}
 
 }  // namespace ricochet::test

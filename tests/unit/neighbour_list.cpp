@@ -39,20 +39,6 @@ std::unique_ptr<System> sheared(std::uint64_t seed, const std::string& params = 
     return sys;
 }
 
-/// Runs in pieces, each saved to a file and loaded again; returns the final file's bytes.
-template <class Make>
-std::string piecewise(const std::string& dir, Make make, const std::vector<std::uint64_t>& pieces, const std::string& name) {
-    auto sys = make();
-    std::string path;
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-        test::runAndExport(*sys, test::collisions(pieces[k]));
-        path = dir + "/" + name + "." + std::to_string(k) + ".xml";
-        saveState(*sys, path);
-        if (k + 1 < pieces.size()) sys = loadState(path);
-    }
-    return test::readFile(path);
-}
-
 /// Runs `collisions` in chunks, checking after each that no pair overlaps (brute force over all pairs).
 void runWithoutOverlaps(System& sys, std::uint64_t collisions, int chunks) {
     Scheduler scheduler(sys);
@@ -96,8 +82,8 @@ BOOST_AUTO_TEST_CASE(same_pressure_as_cell_lists) {
 BOOST_AUTO_TEST_CASE(continuation_is_exact_periodic) {
     const std::string dir = test::temporaryDirectory("nl_resume");
     auto make = [] { return dense(5); };
-    const std::string oneGo = piecewise(dir, make, {90000}, "one");
-    const std::string pieces = piecewise(dir, make, {20000, 1, 69999}, "pieces");
+    const std::string oneGo = test::runInPieces(dir, make, {90000}, "one");
+    const std::string pieces = test::runInPieces(dir, make, {20000, 1, 69999}, "pieces");
     BOOST_TEST(oneGo == pieces, test::firstDifference(oneGo, pieces));
     BOOST_TEST(oneGo.find("<Centres>") != std::string::npos);
     std::filesystem::remove_all(dir);
@@ -111,8 +97,8 @@ BOOST_AUTO_TEST_CASE(sheared_never_overlaps_and_continues_exactly) {
 
     const std::string dir = test::temporaryDirectory("nl_resume_sheared");
     auto make = [] { return sheared(8); };
-    const std::string oneGo = piecewise(dir, make, {60000}, "one");
-    const std::string pieces = piecewise(dir, make, {25000, 35000}, "pieces");
+    const std::string oneGo = test::runInPieces(dir, make, {60000}, "one");
+    const std::string pieces = test::runInPieces(dir, make, {25000, 35000}, "pieces");
     BOOST_TEST(oneGo == pieces, test::firstDifference(oneGo, pieces));
     std::filesystem::remove_all(dir);
 }

@@ -32,19 +32,6 @@ std::unique_ptr<System> sheared(std::uint64_t seed, const std::string& neighbour
     return makeLatticeState(spec);
 }
 
-template <class Make>
-std::string piecewise(const std::string& dir, Make make, const std::vector<std::uint64_t>& pieces, const std::string& name) {
-    auto sys = make();
-    std::string path;
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-        test::runAndExport(*sys, test::collisions(pieces[k]));
-        path = dir + "/" + name + "." + std::to_string(k) + ".xml";
-        saveState(*sys, path);
-        if (k + 1 < pieces.size()) sys = loadState(path);
-    }
-    return test::readFile(path);
-}
-
 /// Largest difference between the two systems' positions (both streamed to their own current time).
 double largestPositionDifference(const System& a, const System& b) {
     double worst = 0;
@@ -101,8 +88,8 @@ BOOST_AUTO_TEST_CASE(continuation_is_exact_across_rebases) {
     const std::string dir = test::temporaryDirectory("snl_resume");
     auto make = [] { return sheared(8, "ShearedNeighbourList", 0.9); };
     // Pieces end before the first rebase, between the first two, and after the second.
-    const std::string oneGo = piecewise(dir, make, {110000}, "one");
-    const std::string pieces = piecewise(dir, make, {30000, 35000, 1, 44999}, "pieces");
+    const std::string oneGo = test::runInPieces(dir, make, {110000}, "one");
+    const std::string pieces = test::runInPieces(dir, make, {30000, 35000, 1, 44999}, "pieces");
     BOOST_TEST(oneGo == pieces, test::firstDifference(oneGo, pieces));
     BOOST_TEST(oneGo.find("<Centres>") != std::string::npos);
     std::filesystem::remove_all(dir);

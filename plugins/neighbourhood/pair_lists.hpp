@@ -1,0 +1,114 @@
+#pragma once
+// Symmetric per-particle neighbour lists, shared by NeighbourList and ShearedNeighbourList. Particle i's
+// neighbours are packed entries (Candidates::pack: id and image) in one array of rows of equal capacity, so
+// that a list is handed to the interaction as it is. When one particle's list is made anew, its partners'
+// lists are brought in line with it (updatePartners), touching only the pairs that changed.
+//
+// Writes may be watched: the functions that write an entry call onWrite(owner, image) after it (a list that
+// must know, say, that it holds an image across a sliding boundary); the plain overloads watch nothing.
+#include "ricochet/plugin.hpp"
+
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+namespace ricochet {
+
+class PairLists {
+public:
+    /// Room added to every row when one fills up (O(N), rare), and left beyond the longest list by capacityFor.
+    static constexpr std::uint32_t kSpare = 8;
+    static std::uint32_t capacityFor(std::uint32_t longest) { return (longest + kSpare + 3) & ~3u; }
+
+    /// `particles` empty lists with room for `capacity` entries each.
+    void reset(std::size_t particles, std::uint32_t capacity) {
+        capacity_ = capacity;
+        length_.assign(particles, 0);
+        entries_.assign(particles * capacity, 0);
+    }
+    std::uint32_t capacity() const { return capacity_; }
+    std::uint32_t length(std::uint32_t i) const { return length_[i]; }
+    const std::uint32_t* list(std::uint32_t i) const { return entries_.data() + std::size_t(i) * capacity_; }
+    std::uint32_t* list(std::uint32_t i) { return entries_.data() + std::size_t(i) * capacity_; }
+
+    static std::uint8_t mirrored(std::uint8_t image) {
+        return ImageCode::pack(-ImageCode::nx(image), -ImageCode::ny(image), -ImageCode::nz(image));
+    }
+
+    template <class OnWrite>
+    void append(std::uint32_t i, std::uint32_t j, std::uint8_t image, OnWrite&& onWrite) {
+        if (length_[i] == capacity_) grow();
+        list(i)[length_[i]++] = Candidates::pack(j, image);
+        onWrite(i, image);
+    }
+    void append(std::uint32_t i, std::uint32_t j, std::uint8_t image) { append(i, j, image, ignore); }
+
+    /// Empties i's list before it is made anew, keeping the old one for updatePartners().
+    void startRebuild(std::uint32_t i) {
+        previous_.assign(list(i), list(i) + length_[i]);
+        length_[i] = 0;
+    }
+
+    /// After i's list was made anew (since startRebuild(i)), brings its partners' lists in line: most partners
+    /// stay (a particle moves shell/2 between rebuilds), so only those that left or arrived, or whose image
+    /// changed, are touched. Entry order within a list is irrelevant (a prediction is a minimum).
+    template <class OnWrite>
+    void updatePartners(std::uint32_t i, OnWrite&& onWrite) {
+        const std::uint32_t n = length_[i];
+        matched_.assign(n, 0);
+        for (std::uint32_t old : previous_) {
+            const std::uint32_t j = Candidates::idOf(old);
+            const std::uint32_t* now = list(i);
+            std::uint32_t k = 0;
+            while (k < n && Candidates::idOf(now[k]) != j) ++k;
+            if (k == n) {
+                remove(j, i);
+                continue;
+            }
+            matched_[k] = 1;
+            if (now[k] != old) replace(j, i, mirrored(Candidates::imageOf(now[k])), onWrite);
+        }
+        for (std::uint32_t k = 0; k < n; ++k) {
+            if (matched_[k]) continue;
+            const std::uint32_t e = list(i)[k];  // append() may move the lists
+            append(Candidates::idOf(e), i, mirrored(Candidates::imageOf(e)), onWrite);
+        }
+    }
+    void updatePartners(std::uint32_t i) { updatePartners(i, ignore); }
+
+private:
+    static void ignore(std::uint32_t, std::uint8_t) {}
+
+    std::uint32_t* find(std::uint32_t owner, std::uint32_t j) {
+        std::uint32_t* row = list(owner);
+        for (std::uint32_t s = 0; s < length_[owner]; ++s)
+            if (Candidates::idOf(row[s]) == j) return row + s;
+        return nullptr;
+    }
+    void remove(std::uint32_t owner, std::uint32_t j) {
+        if (std::uint32_t* e = find(owner, j)) *e = list(owner)[--length_[owner]];
+    }
+    template <class OnWrite>
+    void replace(std::uint32_t owner, std::uint32_t j, std::uint8_t image, OnWrite& onWrite) {
+        if (std::uint32_t* e = find(owner, j)) {
+            *e = Candidates::pack(j, image);
+            onWrite(owner, image);
+        }
+    }
+    /// A list is full: every list gets kSpare more places.
+    void grow() {
+        const std::uint32_t old = capacity_;
+        capacity_ += kSpare;
+        std::vector<std::uint32_t> entries(length_.size() * capacity_);
+        for (std::size_t i = 0; i < length_.size(); ++i)
+            std::memcpy(&entries[i * capacity_], &entries_[i * old], length_[i] * sizeof(std::uint32_t));
+        entries_.swap(entries);
+    }
+
+    std::uint32_t capacity_ = 0;
+    std::vector<std::uint32_t> length_, entries_;
+    std::vector<std::uint32_t> previous_;  ///< the list before a rebuild
+    std::vector<std::uint8_t> matched_;    ///< scratch of updatePartners()
+};
+
+}  // namespace ricochet
