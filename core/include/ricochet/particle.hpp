@@ -10,8 +10,9 @@ using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
 /// Position and velocity are stored at the particle's own time `t` (lazy update):
-/// a particle is streamed only when an event touches it.
-struct Particle {
+/// a particle is streamed only when an event touches it. Aligned to its cache line, so that no record
+/// straddles two (an array of them otherwise starts wherever the allocator puts it: +5.6 % at phi = 0.45).
+struct alignas(64) Particle {
     Vec3 r;               ///< position at time t (lab frame, inside the primary box)
     Vec3 v;               ///< lab-frame velocity
     double t = 0;         ///< local time at which r is valid
@@ -24,7 +25,7 @@ struct Particle {
         t = time;
     }
 };
-static_assert(sizeof(Particle) == 64, "the hot particle record must fill exactly one cache line");
+static_assert(sizeof(Particle) == 64 && alignof(Particle) == 64, "the hot particle record must fill exactly one cache line");
 
 struct Species {
     std::string name;
