@@ -4,17 +4,31 @@
 // reads contiguous memory; slot_ is each particle's place in its block. The order inside a block is
 // irrelevant to the results (predictions are minima over a total order), so only the cell of each particle
 // needs saving.
+#include "ricochet/errors.hpp"
 #include "ricochet/particle.hpp"
+#include "ricochet/text_util.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace ricochet {
 
 class CellGrid {
 public:
+    /// Cells of at least `reach` (a hair more, for rounding) along each side of a box of sides L, for a list
+    /// whose centres see the 27 cells around their own: at least 3 per side, or `who` says why not.
+    static void cellsOfReach(const Vec3& L, double reach, const std::string& who, int n[3]) {
+        for (int a = 0; a < 3; ++a) {
+            n[a] = int(std::floor(L[a] / (reach * (1 + 1e-9))));
+            if (n[a] < 3)
+                throw InputError(who + ": the box is too small: L_" + std::string(1, "xyz"[a]) + " = " + formatDouble(L[a]) +
+                                 " holds " + std::to_string(n[a]) + " cells of sigma_max + shell = " + formatDouble(reach) +
+                                 " (at least 3 are needed); use more particles or a smaller shell");
+        }
+    }
     /// n[a] cells along each axis of a box of sides L.
     void setUp(const int n[3], const Vec3& L) {
         for (int a = 0; a < 3; ++a) n_[a] = n[a], width_[a] = L[a] / n[a];

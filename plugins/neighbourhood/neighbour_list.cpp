@@ -225,13 +225,7 @@ private:
     void setUpGrid(double cutoff) {
         const Vec3& L = sys_.boundary->length();
         int n[3];
-        for (int a = 0; a < 3; ++a) {
-            n[a] = int(std::floor(L[a] / (cutoff * (1 + 1e-9))));
-            if (n[a] < 3)
-                throw InputError("NeighbourList: the box is too small: L_" + std::string(1, "xyz"[a]) + " = " +
-                                 formatDouble(L[a]) + " holds " + std::to_string(n[a]) + " cells of sigma_max + shell = " +
-                                 formatDouble(cutoff) + " (at least 3 are needed); use more particles or a smaller shell");
-        }
+        CellGrid::cellsOfReach(L, cutoff, "NeighbourList", n);
         if (sliding_ && n[0] < 3 + windowCells_)
             throw InputError("NeighbourList: with Lees-Edwards images the box needs at least " +
                              std::to_string(3 + windowCells_) + " cells of sigma_max + shell along x (L_x = " +

@@ -284,13 +284,7 @@ private:
     void setUpGrid() {
         const Vec3& L = sys_.boundary->length();
         int n[3];
-        for (int a = 0; a < 3; ++a) {
-            n[a] = int(std::floor(L[a] / (cutoff_ * (1 + 1e-9))));
-            if (n[a] < 3)
-                throw InputError("ShearedNeighbourList: the box is too small: L_" + std::string(1, "xyz"[a]) + " = " +
-                                 formatDouble(L[a]) + " holds " + std::to_string(n[a]) + " cells of sigma_max + shell = " +
-                                 formatDouble(cutoff_) + " (at least 3 are needed); use more particles or a smaller shell");
-        }
+        CellGrid::cellsOfReach(L, cutoff_, "ShearedNeighbourList", n);
         grid_.setUp(n, L);
     }
 
