@@ -127,7 +127,8 @@ struct ImageCode {
 /// What a neighbourhood hands the interaction for one prediction: partner ids and the image of each, in one
 /// of two forms. A neighbourhood that keeps per-particle lists points `packed` at its own list (no copy:
 /// entries are Candidates::pack(id, image), which limits such lists to 2^25 particles); one that gathers
-/// from cells fills `ids` and `images`. Reused between predictions so the hot path does not allocate.
+/// from cells may pack them into a buffer of its own as well (CellList does), or fill `ids` and `images`.
+/// Reused between predictions so the hot path does not allocate.
 struct Candidates {
     static constexpr int kImageBits = 7;  ///< image codes are < 75
     static constexpr std::uint32_t kImageMask = (1u << kImageBits) - 1;
