@@ -52,6 +52,20 @@ public:
         for (int a = 0; a < 3; ++a) k[a] = std::clamp(int(std::floor(r[a] / width_[a])), 0, n_[a] - 1);
         return std::uint32_t(index(k[0], k[1], k[2]));
     }
+    /// Calls visit(y, z, ny, nz, centre) for the 9 rows along x around cell coordinates k: y and z folded into
+    /// the grid, ny and nz the periodic images they came from, `centre` for k's own row.
+    template <class Visit>
+    void forEachRowAround(const int k[3], Visit&& visit) const {
+        for (int dz = -1; dz <= 1; ++dz) {
+            int z = k[2] + dz, nz = 0;
+            wrapIndex(z, nz, n_[2]);
+            for (int dy = -1; dy <= 1; ++dy) {
+                int y = k[1] + dy, ny = 0;
+                wrapIndex(y, ny, n_[1]);
+                visit(y, z, ny, nz, dy == 0 && dz == 0);
+            }
+        }
+    }
     /// Folds a neighbouring index k back into [0, n), noting the periodic image it came from.
     static void wrapIndex(int& k, int& image, int n) {
         if (k < 0) k += n, image = -1;

@@ -88,22 +88,13 @@ public:
             xs[d] = k[0] + d - 1, nxs[d] = 0;
             CellGrid::wrapIndex(xs[d], nxs[d], grid_.cells(0));
         }
-        for (int dz = -1; dz <= 1; ++dz) {
-            int z = k[2] + dz, nz = 0;
-            CellGrid::wrapIndex(z, nz, grid_.cells(2));
-            for (int dy = -1; dy <= 1; ++dy) {
-                int y = k[1] + dy, ny = 0;
-                CellGrid::wrapIndex(y, ny, grid_.cells(1));
-                const std::size_t row = std::size_t(grid_.cells(0)) * std::size_t(y + grid_.cells(1) * z);
-                if (sliding_ && ny != 0) {
-                    listStrip(k[0], ny, nz, row, now, cells, count);
-                    continue;
-                }
-                if (dy == 0 && dz == 0) own = count + 1;
-                for (int d = 0; d < 3; ++d)
-                    cells[count++] = {grid_.block(row + std::size_t(xs[d])), ImageCode::pack(nxs[d], ny, nz)};
-            }
-        }
+        grid_.forEachRowAround(k, [&](int y, int z, int ny, int nz, bool centre) {
+            const std::size_t row = std::size_t(grid_.cells(0)) * std::size_t(y + grid_.cells(1) * z);
+            if (sliding_ && ny != 0) return listStrip(k[0], ny, nz, row, now, cells, count);
+            if (centre) own = count + 1;
+            for (int d = 0; d < 3; ++d)
+                cells[count++] = {grid_.block(row + std::size_t(xs[d])), ImageCode::pack(nxs[d], ny, nz)};
+        });
         if (packable_) copyPacked(i, cells, count, own, out);
         else copyOut(i, sys_.particles.data(), cells, count, out);
     }

@@ -298,23 +298,14 @@ private:
     void forEachNearbyCentre(std::uint32_t i, Visit&& visit) const {
         int k[3];
         grid_.coords(grid_.cellOf(i), k);
-        for (int dz = -1; dz <= 1; ++dz) {
-            int z = k[2] + dz, nz = 0;
-            CellGrid::wrapIndex(z, nz, grid_.cells(2));
-            for (int dy = -1; dy <= 1; ++dy) {
-                int y = k[1] + dy, ny = 0;
-                CellGrid::wrapIndex(y, ny, grid_.cells(1));
-                if (sliding_ && ny != 0) {
-                    visitStrip(i, k[0], y, z, ny, nz, visit);
-                    continue;
-                }
-                for (int dx = -1; dx <= 1; ++dx) {
-                    int x = k[0] + dx, nx = 0;
-                    CellGrid::wrapIndex(x, nx, grid_.cells(0));
-                    visitCell(i, grid_.index(x, y, z), nx, ny, nz, visit);
-                }
+        grid_.forEachRowAround(k, [&](int y, int z, int ny, int nz, bool) {
+            if (sliding_ && ny != 0) return visitStrip(i, k[0], y, z, ny, nz, visit);
+            for (int dx = -1; dx <= 1; ++dx) {
+                int x = k[0] + dx, nx = 0;
+                CellGrid::wrapIndex(x, nx, grid_.cells(0));
+                visitCell(i, grid_.index(x, y, z), nx, ny, nz, visit);
             }
-        }
+        });
     }
 
     /// Across the sliding boundary: the 3 + windowCells_ cells of the row whose images come within one cell

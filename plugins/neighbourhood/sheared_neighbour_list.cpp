@@ -318,22 +318,16 @@ private:
         const int nCells = grid_.cells(0);
         int k[3];
         grid_.coords(grid_.cellOf(i), k);
-        for (int dz = -1; dz <= 1; ++dz) {
-            int z = k[2] + dz, nz = 0;
-            CellGrid::wrapIndex(z, nz, grid_.cells(2));
-            for (int dy = -1; dy <= 1; ++dy) {
-                int y = k[1] + dy, ny = 0;
-                CellGrid::wrapIndex(y, ny, grid_.cells(1));
-                // Images across the sliding boundary sit at xi + ny * offset(t_g) in sheared coordinates.
-                const double centre = xi - ny * slide;
-                int first = int(std::floor((centre - reach) / w)), last = int(std::floor((centre + reach) / w));
-                if (last - first + 1 >= nCells) first = 0, last = nCells - 1;  // the whole row, each cell once
-                for (int raw = first; raw <= last; ++raw) {
-                    const int x = ((raw % nCells) + nCells) % nCells;
-                    visit(std::size_t(grid_.index(x, y, z)), ny, nz);
-                }
+        grid_.forEachRowAround(k, [&](int y, int z, int ny, int nz, bool) {
+            // Images across the sliding boundary sit at xi + ny * offset(t_g) in sheared coordinates.
+            const double centre = xi - ny * slide;
+            int first = int(std::floor((centre - reach) / w)), last = int(std::floor((centre + reach) / w));
+            if (last - first + 1 >= nCells) first = 0, last = nCells - 1;  // the whole row, each cell once
+            for (int raw = first; raw <= last; ++raw) {
+                const int x = ((raw % nCells) + nCells) % nCells;
+                visit(std::size_t(grid_.index(x, y, z)), ny, nz);
             }
-        }
+        });
     }
 
     Decider deciderAt(std::uint32_t i, double t) const {
