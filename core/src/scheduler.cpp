@@ -76,11 +76,11 @@ void Scheduler::predictAll() {
 }
 
 void Scheduler::restoreEvents() {
-    events_ = sys_.pendingEvents;
+    events_.assign(sys_.pendingEvents.begin(), sys_.pendingEvents.end());
     tuneQueue();
 }
 
-void Scheduler::exportEvents() { sys_.pendingEvents = events_; }
+void Scheduler::exportEvents() { sys_.pendingEvents.assign(events_.begin(), events_.end()); }
 
 void Scheduler::predict(std::uint32_t i) {
     if (streams_) sys_.particles[i].streamTo(sys_.now);

@@ -5,6 +5,7 @@
 // irrelevant to the results (predictions are minima over a total order), so only the cell of each particle
 // needs saving.
 #include "ricochet/errors.hpp"
+#include "ricochet/huge_pages.hpp"
 #include "ricochet/particle.hpp"
 #include "ricochet/text_util.hpp"
 
@@ -123,7 +124,8 @@ private:
     int n_[3] = {0, 0, 0};
     double width_[3] = {1, 1, 1};
     std::uint32_t stride_ = 1;
-    std::vector<std::uint32_t> cells_, slot_, cell_;
+    LargeVector<std::uint32_t> cells_, slot_;  ///< in huge pages once large (ricochet/huge_pages.hpp): read at random
+    std::vector<std::uint32_t> cell_;  ///< a plain vector: membership() hands it out as one
 };
 
 }  // namespace ricochet

@@ -426,7 +426,7 @@ private:
     bool sliding_ = false;
     // Per particle (saved): the centre of its bounding sphere, the sequence number of its last rebuild, and
     // its offset window.
-    std::vector<Vec3> centre_;
+    LargeVector<Vec3> centre_;  ///< in huge pages once large: read at random
     std::vector<std::uint64_t> rebuilt_;
     std::vector<std::int32_t> window_;
     std::vector<std::uint8_t> faceAxes_;  ///< facesWithinReach(centre) of each particle (not saved: derived)

@@ -6,6 +6,7 @@
 //
 // Writes may be watched: the functions that write an entry call onWrite(owner, image) after it (a list that
 // must know, say, that it holds an image across a sliding boundary); the plain overloads watch nothing.
+#include "ricochet/huge_pages.hpp"
 #include "ricochet/plugin.hpp"
 
 #include <cstdint>
@@ -99,14 +100,14 @@ private:
     void grow() {
         const std::uint32_t old = capacity_;
         capacity_ += kSpare;
-        std::vector<std::uint32_t> entries(length_.size() * capacity_);
+        LargeVector<std::uint32_t> entries(length_.size() * capacity_);
         for (std::size_t i = 0; i < length_.size(); ++i)
             std::memcpy(&entries[i * capacity_], &entries_[i * old], length_[i] * sizeof(std::uint32_t));
         entries_.swap(entries);
     }
 
     std::uint32_t capacity_ = 0;
-    std::vector<std::uint32_t> length_, entries_;
+    LargeVector<std::uint32_t> length_, entries_;  ///< in huge pages once large: read at random
     std::vector<std::uint32_t> previous_;  ///< the list before a rebuild
     std::vector<std::uint8_t> matched_;    ///< scratch of updatePartners()
 };

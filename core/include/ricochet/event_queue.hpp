@@ -9,6 +9,8 @@
 // The width the owner chooses suits the entries pending at that moment (a fresh lattice, say), not always
 // those of later on: the queue watches the scans of its current bucket and, if they stay long (or the
 // buckets it skips stay many), re-tunes itself by the owner's rule, at most once per size() scans.
+#include "ricochet/huge_pages.hpp"
+
 #include <cstdint>
 #include <vector>
 
@@ -54,8 +56,8 @@ private:
         std::int32_t next, prev;  ///< prev: kAbsent if the id is not queued
     };
     bool queued(std::uint32_t id) const { return nodes_[id].prev != kAbsent; }
-    std::vector<Node> nodes_;
-    std::vector<std::int32_t> head_;     ///< nBuckets_ + 1 lists; the last is the overflow
+    LargeVector<Node> nodes_;  // both in huge pages once large: touched at random
+    LargeVector<std::int32_t> head_;    ///< nBuckets_ + 1 lists; the last is the overflow
     double start_ = 0, width_ = 1, invWidth_ = 1;
     std::uint32_t nBuckets_ = 1, current_ = 0, count_ = 0;
     std::int32_t cachedTop_ = kNone;

@@ -64,7 +64,7 @@ private:
 
     System& sys_;
     EventQueue queue_;
-    std::vector<PendingEvent> events_;
+    LargeVector<PendingEvent> events_;  ///< in huge pages once large: read at random
     Candidates candidates_;
     std::vector<Output*> collisionHooks_;
     std::vector<Output*> sampleHooks_;

@@ -1,5 +1,6 @@
 #pragma once
 // Everything a state file holds, in memory: particles, species, the plugins of each kind, the clock.
+#include "ricochet/huge_pages.hpp"
 #include "ricochet/particle.hpp"
 #include "ricochet/plugin.hpp"
 
@@ -28,7 +29,7 @@ public:
     System(const System&) = delete;
     System& operator=(const System&) = delete;
 
-    std::vector<Particle> particles;
+    LargeVector<Particle> particles;  ///< in huge pages once large (huge_pages.hpp): read at random
     std::vector<Species> species;
 
     std::unique_ptr<Dynamics> dynamics;
