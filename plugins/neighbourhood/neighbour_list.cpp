@@ -273,7 +273,7 @@ private:
         std::vector<std::uint32_t> counts(sys_.size(), 0);
         for (int pass = 0; pass < 2; ++pass) {
             // Pass 0 counts, so that the longest list (with room for a few more) sets the capacity.
-            for (std::uint32_t i = 0; i < sys_.size(); ++i)
+            forEachParticleByCell([&](std::uint32_t i) {
                 forEachNearbyCentre(i, [&](std::uint32_t j, std::uint8_t image, double r2) {
                     if (!(r2 < cutoff2_) || !decides(i, j)) return;
                     if (pass == 0) {
@@ -283,10 +283,20 @@ private:
                     lists_.append(i, j, image);
                     lists_.append(j, i, PairLists::mirrored(image));
                 });
+            });
             if (pass == 0) {
                 const std::uint32_t longest = counts.empty() ? 0 : *std::max_element(counts.begin(), counts.end());
                 lists_.reset(sys_.size(), PairLists::capacityFor(longest));
             }
+        }
+    }
+    /// Every particle, cell by cell: the centres that a particle's search reads were then mostly read for the
+    /// one before (in id order, at N = 10^6, nearly every one missed every cache: a minute of start-up).
+    template <class Visit>
+    void forEachParticleByCell(Visit&& visit) const {
+        for (std::size_t c = 0; c < grid_.size(); ++c) {
+            const std::uint32_t* block = grid_.block(c);
+            for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) visit(block[s]);
         }
     }
 
