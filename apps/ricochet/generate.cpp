@@ -18,12 +18,15 @@ void addPlugin(System& system, const std::string& kind, const std::string& type,
 }
 
 std::string chooseNeighbourhood(double density, double shearRate, const Vec3& box, double maxDiameter) {
-    // Measured (doc/performance.md): lists beat cells from n = 0.6 up; a shell of 0.8 is fastest below
-    // n = 0.75 (longer free flights), NeighbourList's default of 0.6 above.
+    // Measured (doc/performance.md). Cells that keep their candidates (stencils) beat plain cells where
+    // collisions outnumber cell crossings: from n = 0.35 up in a periodic box, from n = 0.6 up under shear
+    // (the flow carries particles across cells); below, plain cells. Periodic boxes: lists beat both from
+    // n = 0.6 up, with a shell of 0.8 below n = 0.75 (longer free flights), NeighbourList's default 0.6 above.
+    const std::string cells = density >= (shearRate != 0 ? 0.6 : 0.35) ? "CellList:stencils=true" : "CellList";
     const bool wide = density < 0.75;
     const double shell = wide ? 0.8 : 0.6;
     const bool roomy = box.minCoeff() >= 3 * (maxDiameter + shell) * (1 + 1e-6);
-    if (shearRate != 0 || density < 0.6 || !roomy) return "CellList";
+    if (shearRate != 0 || density < 0.6 || !roomy) return cells;
     return wide ? "NeighbourList:shell=0.8" : "NeighbourList";
 }
 

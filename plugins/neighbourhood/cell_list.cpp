@@ -6,7 +6,12 @@
 // image row displaced by the offset delta(t). It looks at a strip of cells there wide enough for every offset
 // until delta has moved on by kStripSlack cell widths; then its neighbourhood changes without it moving, so
 // that moment is one of its events ("strip refresh") and it is re-predicted.
+//
+// With `stencils`, every cell keeps its candidates (the particles of the cells around it) in a row of its own
+// (stencil_rows.hpp), brought up to date when a particle changes cell or a strip moves on; a prediction takes
+// its cell's row as it is instead of copying 27 cell blocks.
 #include "cell_grid.hpp"
+#include "stencil_rows.hpp"
 #include "ricochet/registry.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
@@ -23,14 +28,20 @@ public:
         static const PluginSchema schema =
             PluginSchema("Neighbourhood", "CellList", "Cell lists; cell crossings are particle events.")
                 .real("min_cell_width", "0", "sigma",
-                      "lower bound on the cell width (0: the interaction range, the largest diameter)", 0);
+                      "lower bound on the cell width (0: the interaction range, the largest diameter)", 0)
+                .boolean("stencils", "false",
+                         "keep the candidates of every cell (the particles of the cells around it) in a row of its "
+                         "own, updated as particles change cell: a prediction takes them as they are instead of "
+                         "copying 27 cells (faster where predictions dominate, as in dense sheared systems; about "
+                         "4 bytes per particle and stencil cell more memory). The same collisions either way");
         return schema;
     }
 
-    CellList(const Config& config, System& system) : sys_(system), minWidth_(config.real("min_cell_width")) {}
+    CellList(const Config& config, System& system)
+        : sys_(system), minWidth_(config.real("min_cell_width")), stencils_(config.boolean("stencils")) {}
 
     const PluginSchema& schema() const override { return describe(); }
-    void save(ConfigWriter& out) const override { out.set("min_cell_width", minWidth_); }
+    void save(ConfigWriter& out) const override { out.set("min_cell_width", minWidth_).set("stencils", stencils_); }
 
     void build() override {
         const Vec3& L = sys_.boundary->length();
@@ -72,29 +83,28 @@ public:
         built_ = true;
         grid_.fill(member);
         packable_ = sys_.size() <= Candidates::kMaxPackedId;
+        if (stencils_ && !packable_)
+            throw InputError("CellList: stencils hold packed entries, for at most " + std::to_string(Candidates::kMaxPackedId) +
+                             " particles (this state has " + std::to_string(sys_.size()) + "); set stencils = false");
+        if (stencils_) {
+            rowsShift_ = sliding_ ? stripShift(sys_.now) : 0;
+            rows_.build(grid_, stencilsAt(rowsShift_));
+        }
     }
 
     void gather(std::uint32_t i, double now, Candidates& out) const override {
-        // The 27 cells around i's own, as nine runs of three cells along x (across a sliding boundary: strips).
+        const std::uint32_t c = grid_.cellOf(i);
+        if (stencils_) {
+            if (sliding_) syncStrips(now);
+            out.view(rows_.row(c), rows_.length(c));
+            return;
+        }
         // The cells are listed first, then copied out through plain pointers: appending to two vectors one
         // by one costs more than the predictions (a byte store may alias the vectors' own pointers, so every
         // append reloads them).
-        CellRef cells[9 * (3 + kStripSlack)];
-        int count = 0, own = -1;
-        int k[3];
-        grid_.coords(grid_.cellOf(i), k);
-        int xs[3], nxs[3];
-        for (int d = 0; d < 3; ++d) {
-            xs[d] = k[0] + d - 1, nxs[d] = 0;
-            CellGrid::wrapIndex(xs[d], nxs[d], grid_.cells(0));
-        }
-        grid_.forEachRowAround(k, [&](int y, int z, int ny, int nz, bool centre) {
-            const std::size_t row = std::size_t(grid_.cells(0)) * std::size_t(y + grid_.cells(1) * z);
-            if (sliding_ && ny != 0) return listStrip(k[0], ny, nz, row, now, cells, count);
-            if (centre) own = count + 1;
-            for (int d = 0; d < 3; ++d)
-                cells[count++] = {grid_.block(row + std::size_t(xs[d])), ImageCode::pack(nxs[d], ny, nz)};
-        });
+        StencilCell cells[kMaxStencil];
+        int own = -1;
+        const int count = stencilOf(c, sliding_ ? stripShift(now) : 0, cells, own);
         if (packable_) copyPacked(i, cells, count, own, out);
         else copyOut(i, sys_.particles.data(), cells, count, out);
     }
@@ -136,6 +146,7 @@ public:
         int k[3];
         grid_.coords(grid_.cellOf(i), k);
         k[axis] += direction;
+        const bool wrapped = k[axis] == grid_.cells(axis) || k[axis] < 0;
         if (k[axis] == grid_.cells(axis)) {
             k[axis] = 0;
             sys_.boundary->wrap(p, axis, +1, now);
@@ -145,7 +156,9 @@ public:
         }
         if (axis == 1 && sliding_ && (k[1] == 0 || k[1] == grid_.cells(1) - 1) && (direction > 0) == (k[1] == 0))
             k[0] = std::clamp(int(std::floor(p.r.x() / grid_.width(0))), 0, grid_.cells(0) - 1);  // wrapped: x moved by the offset
-        grid_.move(i, std::uint32_t(grid_.index(k[0], k[1], k[2])));
+        const std::uint32_t to = std::uint32_t(grid_.index(k[0], k[1], k[2]));
+        if (stencils_ && to != grid_.cellOf(i)) moveInRows(i, grid_.cellOf(i), to, axis, direction, wrapped);
+        grid_.move(i, to);
         return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
     }
 
@@ -187,22 +200,148 @@ private:
         return int(std::floor(sys_.boundary->offset(now) / grid_.width(0) + 1e-9));
     }
 
-    struct CellRef {
-        const std::uint32_t* block;
-        std::uint8_t image;
+    static constexpr int kMaxStencil = 6 * 3 + 3 * (3 + kStripSlack);
+    static_assert(kMaxStencil <= StencilRows::kMaxStencil, "StencilRows must hold CellList's largest stencil");
+
+    /// The cells around cell c (its stencil), as nine runs of three cells along x; across a sliding boundary,
+    /// strips for the strip shift `shift`. own: the place of c itself in the list.
+    int stencilOf(std::uint32_t c, int shift, StencilCell* cells, int& own) const {
+        int k[3];
+        grid_.coords(c, k);
+        int xs[3], nxs[3];
+        for (int d = 0; d < 3; ++d) {
+            xs[d] = k[0] + d - 1, nxs[d] = 0;
+            CellGrid::wrapIndex(xs[d], nxs[d], grid_.cells(0));
+        }
+        int count = 0;
+        grid_.forEachRowAround(k, [&](int y, int z, int ny, int nz, bool centre) {
+            const std::uint32_t row = std::uint32_t(grid_.cells(0)) * std::uint32_t(y + grid_.cells(1) * z);
+            if (sliding_ && ny != 0) return listStrip(k[0], ny, nz, row, shift, cells, count);
+            if (centre) own = count + 1;
+            for (int d = 0; d < 3; ++d) cells[count++] = {row + std::uint32_t(xs[d]), ImageCode::pack(nxs[d], ny, nz)};
+        });
+        return count;
+    }
+    /// stencilOf as StencilRows wants it, at a given strip shift.
+    struct StencilsAt {
+        const CellList* list;
+        int shift;
+        int operator()(std::uint32_t c, StencilCell* out) const {
+            int own;
+            return list->stencilOf(c, shift, out, own);
+        }
     };
+    StencilsAt stencilsAt(int shift) const { return {this, shift}; }
 
     /// Across the y boundary (image ny = +1: x_j + delta; ny = -1: x_j - delta) the 3 + kStripSlack cells whose
     /// images can come within one cell of i's column before delta has moved on by kStripSlack cell widths.
-    void listStrip(int kx, int ny, int nz, std::size_t row, double now, CellRef* cells, int& count) const {
-        const int shift = stripShift(now);
+    void listStrip(int kx, int ny, int nz, std::uint32_t row, int shift, StencilCell* cells, int& count) const {
         const int first = ny > 0 ? kx - 1 - kStripSlack - shift : kx - 1 + shift;
-        for (int d = 0; d < 3 + kStripSlack; ++d) {
-            const int raw = first + d;
-            const int c = ((raw % grid_.cells(0)) + grid_.cells(0)) % grid_.cells(0);
-            const int nx = (raw - c) / grid_.cells(0);
-            cells[count++] = {grid_.block(row + std::size_t(c)), ImageCode::pack(nx, ny, nz)};
-        }
+        for (int d = 0; d < 3 + kStripSlack; ++d) cells[count++] = stripCell(row, first + d, ny, nz);
+    }
+    /// The cell of a strip in `row` at raw x index `raw` (folded into the grid, the fold giving its x image).
+    StencilCell stripCell(std::uint32_t row, int raw, int ny, int nz) const {
+        const int c = ((raw % grid_.cells(0)) + grid_.cells(0)) % grid_.cells(0);
+        const int nx = (raw - c) / grid_.cells(0);
+        return {row + std::uint32_t(c), ImageCode::pack(nx, ny, nz)};
+    }
+
+    /// Particle i crosses from cell `from` into `to` through a face of `axis` (direction +-1), across the box's
+    /// face if `wrapped`. Inside the box, it leaves the rows of the 9 cells behind `from` and joins those of the
+    /// 9 ahead of `to` (along x next to a sliding boundary, each strip loses a cell at one end and gains one at
+    /// the other); across the box's face its images change too, and the two stencils are compared in full.
+    void moveInRows(std::uint32_t i, std::uint32_t from, std::uint32_t to, int axis, int direction, bool wrapped) {
+        int a[3], b[3];
+        grid_.coords(from, a);
+        grid_.coords(to, b);
+        if (!wrapped && axis == 0) return moveAlongX(i, a, direction);
+        const int top = grid_.cells(1) - 1;
+        const bool nearSliding = sliding_ && (a[1] == 0 || a[1] == top || b[1] == 0 || b[1] == top);
+        if (wrapped || nearSliding) return rows_.move(i, from, to, stencilsAt(rowsShift_));
+        StencilCell layer[9];
+        layerOf(a, axis, -direction, layer);
+        rows_.leave(i, layer, 9);
+        layerOf(b, axis, direction, layer);
+        rows_.join(i, layer, 9);
+    }
+    /// moveInRows along x, by `direction`, without wrapping, from cell coordinates a: the flow's own direction,
+    /// and the most frequent crossing next to a sliding boundary.
+    void moveAlongX(std::uint32_t i, const int a[3], int direction) {
+        grid_.forEachRowAround(a, [&](int y, int z, int ny, int nz, bool) {
+            const std::uint32_t row = std::uint32_t(grid_.cells(0)) * std::uint32_t(y + grid_.cells(1) * z);
+            int lost, gained;
+            if (sliding_ && ny != 0) {  // listStrip's raw range [first, first + 2 + kStripSlack] moves by direction
+                const int first = ny > 0 ? a[0] - 1 - kStripSlack - rowsShift_ : a[0] - 1 + rowsShift_;
+                lost = direction > 0 ? first : first + 2 + kStripSlack;
+                gained = direction > 0 ? first + 3 + kStripSlack : first - 1;
+            } else {
+                lost = a[0] - direction;
+                gained = a[0] + 2 * direction;
+            }
+            const StencilCell left = stripCell(row, lost, ny, nz), joined = stripCell(row, gained, ny, nz);
+            rows_.leave(i, &left, 1);
+            rows_.join(i, &joined, 1);
+        });
+    }
+    /// The 9 cells one step along `axis` (side +-1) from cell coordinates k, with their images.
+    void layerOf(const int k[3], int axis, int side, StencilCell* out) const {
+        const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+        int count = 0;
+        for (int du = -1; du <= 1; ++du)
+            for (int dw = -1; dw <= 1; ++dw) {
+                int c[3], n[3] = {0, 0, 0};
+                c[axis] = k[axis] + side, c[u] = k[u] + du, c[w] = k[w] + dw;
+                for (int d = 0; d < 3; ++d) CellGrid::wrapIndex(c[d], n[d], grid_.cells(d));
+                out[count++] = {std::uint32_t(grid_.index(c[0], c[1], c[2])), ImageCode::pack(n[0], n[1], n[2])};
+            }
+    }
+
+    /// Only the strips across the sliding boundary of cell c's stencil (none away from it).
+    int stripsOf(std::uint32_t c, int shift, StencilCell* cells) const {
+        int k[3];
+        grid_.coords(c, k);
+        int count = 0;
+        grid_.forEachRowAround(k, [&](int y, int z, int ny, int nz, bool) {
+            if (ny != 0) listStrip(k[0], ny, nz, std::uint32_t(grid_.cells(0)) * std::uint32_t(y + grid_.cells(1) * z), shift, cells, count);
+        });
+        return count;
+    }
+
+    /// Brings the rows of the cells next to the sliding boundary to the strips of the offset now. Called by
+    /// every gather, so a row is never read out of date; the strips depend on the time alone, so rows follow
+    /// them whenever they are read, whatever the order of events.
+    void syncStrips(double now) const {
+        const int shift = stripShift(now);
+        if (shift == rowsShift_) return;
+        StencilCell before[kMaxStencil], after[kMaxStencil];
+        const int top = grid_.cells(1) - 1;
+        for (int z = 0; z < grid_.cells(2); ++z)
+            for (int y : {0, top})
+                for (int x = 0; x < grid_.cells(0); ++x) {
+                    const std::uint32_t c = std::uint32_t(grid_.index(x, y, z));
+                    if (shift == rowsShift_ + 1) {
+                        stepStrips(c, rowsShift_);
+                        continue;
+                    }
+                    const int nb = stripsOf(c, rowsShift_, before), na = stripsOf(c, shift, after);
+                    rows_.restencil(grid_, c, before, nb, after, na);
+                }
+        rowsShift_ = shift;
+    }
+    /// The usual step, strip shift s to s + 1 (the offset has moved on by one cell, without wrapping): each strip
+    /// of cell c loses the cell at one end and gains one at the other; the cells kept keep their images.
+    void stepStrips(std::uint32_t c, int s) const {
+        int k[3];
+        grid_.coords(c, k);
+        grid_.forEachRowAround(k, [&](int y, int z, int ny, int nz, bool) {
+            if (ny == 0) return;
+            // listStrip's range of raw x indices is [first, first + 2 + kStripSlack]; first = ...
+            const int first = ny > 0 ? k[0] - 1 - kStripSlack - s : k[0] - 1 + s;  // ... at shift s
+            const int lost = ny > 0 ? first + 2 + kStripSlack : first, gained = ny > 0 ? first - 1 : first + 3 + kStripSlack;
+            const std::uint32_t row = std::uint32_t(grid_.cells(0)) * std::uint32_t(y + grid_.cells(1) * z);
+            rows_.removeMembers(grid_, c, stripCell(row, lost, ny, nz).cell);
+            rows_.appendMembers(grid_, c, stripCell(row, gained, ny, nz));
+        });
     }
 
     /// Every member of the listed cells but i itself, packed (id, image) into this list's buffer. Each block is
@@ -210,14 +349,14 @@ private:
     /// loop whose trip count follows the cell's occupancy (0 to 4 at liquid densities) was mispredicted at
     /// nearly every cell, which cost more than the copying. i itself, in its own cell (cells[own]), is then
     /// replaced by the last candidate (the order of candidates does not change a prediction, a minimum).
-    void copyPacked(std::uint32_t i, const CellRef* cells, int count, int own, Candidates& out) const {
+    void copyPacked(std::uint32_t i, const StencilCell* cells, int count, int own, Candidates& out) const {
         constexpr std::uint32_t kChunk = CellGrid::kReadAhead;
         const std::size_t room = std::size_t(count) * grid_.capacity() + kChunk;
         if (packed_.size() < room) packed_.resize(room);
         std::uint32_t* const dst = packed_.data();
         std::uint32_t n = 0, ownStart = 0;
         for (int c = 0; c < count; ++c) {
-            const std::uint32_t* block = cells[c].block;
+            const std::uint32_t* block = grid_.block(cells[c].cell);
             const std::uint32_t members = block[0], image = cells[c].image;
             if (c == own) ownStart = n;
             std::uint32_t s = 0;
@@ -239,16 +378,16 @@ private:
 
     /// Every member of the listed cells but i itself, in the order listed (as ids and images: systems too
     /// large for packed entries).
-    static void copyOut(std::uint32_t i, const Particle* particles, const CellRef* cells, int count, Candidates& out) {
+    void copyOut(std::uint32_t i, const Particle* particles, const StencilCell* cells, int count, Candidates& out) const {
         std::size_t total = 0;
-        for (int c = 0; c < count; ++c) total += cells[c].block[0];
+        for (int c = 0; c < count; ++c) total += grid_.block(cells[c].cell)[0];
         out.ids.resize(total);
         out.images.resize(total);
         std::uint32_t* ids = out.ids.data();
         std::uint8_t* images = out.images.data();
         std::size_t n = 0;
         for (int c = 0; c < count; ++c) {
-            const std::uint32_t* block = cells[c].block;
+            const std::uint32_t* block = grid_.block(cells[c].cell);
             const std::uint8_t image = cells[c].image;
             for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
                 const std::uint32_t j = block[s];
@@ -271,6 +410,10 @@ private:
     bool sliding_ = false;
     bool packable_ = true;  ///< ids fit packed entries (Candidates::kMaxPackedId)
     mutable std::vector<std::uint32_t> packed_;  ///< the candidates of the last gather
+    bool stencils_ = false;
+    // With stencils: every cell's candidates, for the strips of rowsShift_ (brought up to date by gathers).
+    mutable StencilRows rows_;
+    mutable int rowsShift_ = 0;
 };
 
 RICOCHET_REGISTER_PLUGIN(Neighbourhood, CellList)

@@ -8,6 +8,7 @@
 // must know, say, that it holds an image across a sliding boundary); the plain overloads watch nothing.
 #include "ricochet/huge_pages.hpp"
 #include "ricochet/plugin.hpp"
+#include "../simd_support.hpp"
 
 #include <cstdint>
 #include <cstring>
@@ -77,18 +78,37 @@ public:
     }
     void updatePartners(std::uint32_t i) { updatePartners(i, ignore); }
 
+    /// Drops j from owner's list (if there), and gives j another image in it.
+    void remove(std::uint32_t owner, std::uint32_t j) {
+        if (std::uint32_t* e = find(owner, j)) *e = list(owner)[--length_[owner]];
+    }
+    void replace(std::uint32_t owner, std::uint32_t j, std::uint8_t image) { replace(owner, j, image, ignore); }
+
 private:
     static void ignore(std::uint32_t, std::uint8_t) {}
 
     std::uint32_t* find(std::uint32_t owner, std::uint32_t j) {
         std::uint32_t* row = list(owner);
+#ifdef RICOCHET_AVX512
+        if (processorHasAvx512()) return findAvx512(row, length_[owner], j);
+#endif
         for (std::uint32_t s = 0; s < length_[owner]; ++s)
             if (Candidates::idOf(row[s]) == j) return row + s;
         return nullptr;
     }
-    void remove(std::uint32_t owner, std::uint32_t j) {
-        if (std::uint32_t* e = find(owner, j)) *e = list(owner)[--length_[owner]];
+#ifdef RICOCHET_AVX512
+    /// find(), 16 entries at a time (the first match, as the scalar loop).
+    static RICOCHET_AVX512_TARGET std::uint32_t* findAvx512(std::uint32_t* row, std::uint32_t n, std::uint32_t j) {
+        const __m512i wanted = _mm512_set1_epi32(int(j));
+        for (std::uint32_t k = 0; k < n; k += 16) {
+            const __mmask16 live = n - k >= 16 ? __mmask16(0xffff) : __mmask16((1u << (n - k)) - 1);
+            const __m512i ids = _mm512_srli_epi32(_mm512_maskz_loadu_epi32(live, row + k), Candidates::kImageBits);
+            const __mmask16 hit = _mm512_mask_cmpeq_epi32_mask(live, ids, wanted);
+            if (hit) return row + k + __builtin_ctz(hit);
+        }
+        return nullptr;
     }
+#endif
     template <class OnWrite>
     void replace(std::uint32_t owner, std::uint32_t j, std::uint8_t image, OnWrite& onWrite) {
         if (std::uint32_t* e = find(owner, j)) {

@@ -128,7 +128,9 @@ struct ImageCode {
 /// of two forms. A neighbourhood that keeps per-particle lists points `packed` at its own list (no copy:
 /// entries are Candidates::pack(id, image), which limits such lists to 2^25 particles); one that gathers
 /// from cells may pack them into a buffer of its own as well (CellList does), or fill `ids` and `images`.
-/// Reused between predictions so the hot path does not allocate.
+/// The candidates of particle i may include i itself as a primary image (CellList's stencil rows are shared by
+/// every particle of a cell): an interaction must find no event with itself (a pair at rest relative to itself
+/// does not approach). Reused between predictions so the hot path does not allocate.
 struct Candidates {
     static constexpr int kImageBits = 7;  ///< image codes are < 75
     static constexpr std::uint32_t kImageMask = (1u << kImageBits) - 1;
