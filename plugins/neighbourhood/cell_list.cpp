@@ -96,7 +96,10 @@ public:
         const std::uint32_t c = grid_.cellOf(i);
         if (stencils_) {
             if (sliding_) syncStrips(now);
-            out.view(rows_.row(c), rows_.length(c));
+            const std::uint32_t* row = rows_.row(c);
+            __builtin_prefetch(row);  // read next by the interaction, after the particle's own next event
+            __builtin_prefetch(row + 16);
+            out.view(row, rows_.length(c));
             return;
         }
         // The cells are listed first, then copied out through plain pointers: appending to two vectors one
