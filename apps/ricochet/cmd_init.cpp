@@ -57,8 +57,7 @@ int init(const std::vector<std::string>& args) {
         ("seed", po::value<long long>()->default_value(1), "random seed (velocities, and any later randomness)")
         ("neighbourhood", po::value<std::string>()->default_value("auto"),
          "TYPE[:name=value,...] that finds collision partners; auto: NeighbourList for periodic boxes at "
-         "n sigma^3 >= 0.6 (shell 0.8 below n sigma^3 = 0.75, else 0.6), CellList otherwise, with stencils=true "
-         "from n sigma^3 = 0.35 up (0.6 under shear)")
+         "n sigma^3 >= 0.75, CellList otherwise, with stencils=true from n sigma^3 = 0.35 up (0.6 under shear)")
         ("add-output", po::value<std::vector<std::string>>()->composing(),
          "add an output plugin TYPE[:name=value,...] besides the default one (repeatable)")
         ("output,o", po::value<std::string>()->required(), "state file to write (.xml.gz, or .xml uncompressed)");

@@ -18,16 +18,15 @@ void addPlugin(System& system, const std::string& kind, const std::string& type,
 }
 
 std::string chooseNeighbourhood(double density, double shearRate, const Vec3& box, double maxDiameter) {
-    // Measured (doc/performance.md). Cells that keep their candidates (stencils) beat plain cells where
-    // collisions outnumber cell crossings: from n = 0.35 up in a periodic box, from n = 0.6 up under shear
-    // (the flow carries particles across cells); below, plain cells. Periodic boxes: lists beat both from
-    // n = 0.6 up, with a shell of 0.8 below n = 0.75 (longer free flights), NeighbourList's default 0.6 above.
-    const std::string cells = density >= (shearRate != 0 ? 0.6 : 0.35) ? "CellList:stencils=true" : "CellList";
-    const bool wide = density < 0.75;
-    const double shell = wide ? 0.8 : 0.6;
-    const bool roomy = box.minCoeff() >= 3 * (maxDiameter + shell) * (1 + 1e-6);
-    if (shearRate != 0 || density < 0.6 || !roomy) return cells;
-    return wide ? "NeighbourList:shell=0.8" : "NeighbourList";
+    // Measured (doc/performance.md, session 5). Cells that keep their candidates (stencils) beat plain cells
+    // where collisions outnumber cell crossings: from n = 0.35 up in a periodic box, from n = 0.6 up under
+    // shear (the flow carries particles across cells). In a periodic box they also beat neighbour lists up to
+    // n = 0.75; lists (shell 0.6) win from there on, given room for 3 list cells per side.
+    const std::string cells = "CellList", stencils = "CellList:stencils=true";
+    if (shearRate != 0) return density >= 0.6 ? stencils : cells;
+    if (density < 0.35) return cells;
+    const bool roomy = box.minCoeff() >= 3 * (maxDiameter + 0.6) * (1 + 1e-6);
+    return density < 0.75 || !roomy ? stencils : "NeighbourList";
 }
 
 void addPluginSpec(System& system, const std::string& kind, const std::string& spec) {

@@ -26,9 +26,9 @@ struct LatticeSpec {
     std::string neighbourhood = "auto";
 };
 
-/// The faster neighbourhood for a scene: NeighbourList in a periodic box at n sigma^3 >= 0.6 whose sides hold
-/// at least 3 list cells (1.4-2x faster there, doc/performance.md), CellList otherwise (sheared or dilute),
-/// with stencils from n sigma^3 = 0.35 up (0.6 under shear).
+/// The faster neighbourhood for a scene (doc/performance.md): NeighbourList in a periodic box at
+/// n sigma^3 >= 0.75 whose sides hold at least 3 list cells, CellList otherwise, with stencils from
+/// n sigma^3 = 0.35 up (0.6 under shear).
 std::string chooseNeighbourhood(double density, double shearRate, const Vec3& box, double maxDiameter);
 
 /// FCC lattice of 4 * cells particles; the box follows from the density. Velocities are Maxwell-Boltzmann,
