@@ -94,4 +94,17 @@ BOOST_AUTO_TEST_CASE(a_saved_state_continues_exactly) {
     BOOST_TEST(whole == pieces, test::firstDifference(whole, pieces));
 }
 
+BOOST_AUTO_TEST_CASE(init_picks_stencils_where_they_were_measured_fastest) {
+    // doc/performance.md, session 5: stencils under shear from n = 0.6, in periodic boxes at 0.35 <= n < 0.75;
+    // plain cells below, neighbour lists from 0.75 up where the box holds 3 list cells per side.
+    const Vec3 big(20, 20, 20), small(4, 4, 4);
+    BOOST_TEST(chooseNeighbourhood(0.3, 0, big, 1) == "CellList");
+    BOOST_TEST(chooseNeighbourhood(0.5, 0, big, 1) == "CellList:stencils=true");
+    BOOST_TEST(chooseNeighbourhood(0.7, 0, big, 1) == "CellList:stencils=true");
+    BOOST_TEST(chooseNeighbourhood(0.86, 0, big, 1) == "NeighbourList");
+    BOOST_TEST(chooseNeighbourhood(0.86, 0, small, 1) == "CellList:stencils=true");  // no room for 3 list cells
+    BOOST_TEST(chooseNeighbourhood(0.5, 1, big, 1) == "CellList");
+    BOOST_TEST(chooseNeighbourhood(0.9, 1, big, 1) == "CellList:stencils=true");
+}
+
 BOOST_AUTO_TEST_SUITE_END()
