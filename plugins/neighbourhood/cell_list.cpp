@@ -218,7 +218,7 @@ private:
         }
         int count = 0;
         grid_.forEachRowAround(k, [&](int y, int z, int ny, int nz, bool centre) {
-            const std::uint32_t row = std::uint32_t(grid_.cells(0)) * std::uint32_t(y + grid_.cells(1) * z);
+            const std::uint32_t row = std::uint32_t(grid_.index(0, y, z));
             if (sliding_ && ny != 0) return listStrip(k[0], ny, nz, row, shift, cells, count);
             if (centre) own = count + 1;
             for (int d = 0; d < 3; ++d) cells[count++] = {row + std::uint32_t(xs[d]), ImageCode::pack(nxs[d], ny, nz)};
@@ -271,7 +271,7 @@ private:
     /// and the most frequent crossing next to a sliding boundary.
     void moveAlongX(std::uint32_t i, const int a[3], int direction) {
         grid_.forEachRowAround(a, [&](int y, int z, int ny, int nz, bool) {
-            const std::uint32_t row = std::uint32_t(grid_.cells(0)) * std::uint32_t(y + grid_.cells(1) * z);
+            const std::uint32_t row = std::uint32_t(grid_.index(0, y, z));
             int lost, gained;
             if (sliding_ && ny != 0) {  // listStrip's raw range [first, first + 2 + kStripSlack] moves by direction
                 const int first = ny > 0 ? a[0] - 1 - kStripSlack - rowsShift_ : a[0] - 1 + rowsShift_;
@@ -305,7 +305,7 @@ private:
         grid_.coords(c, k);
         int count = 0;
         grid_.forEachRowAround(k, [&](int y, int z, int ny, int nz, bool) {
-            if (ny != 0) listStrip(k[0], ny, nz, std::uint32_t(grid_.cells(0)) * std::uint32_t(y + grid_.cells(1) * z), shift, cells, count);
+            if (ny != 0) listStrip(k[0], ny, nz, std::uint32_t(grid_.index(0, y, z)), shift, cells, count);
         });
         return count;
     }
@@ -341,7 +341,7 @@ private:
             // listStrip's range of raw x indices is [first, first + 2 + kStripSlack]; first = ...
             const int first = ny > 0 ? k[0] - 1 - kStripSlack - s : k[0] - 1 + s;  // ... at shift s
             const int lost = ny > 0 ? first + 2 + kStripSlack : first, gained = ny > 0 ? first - 1 : first + 3 + kStripSlack;
-            const std::uint32_t row = std::uint32_t(grid_.cells(0)) * std::uint32_t(y + grid_.cells(1) * z);
+            const std::uint32_t row = std::uint32_t(grid_.index(0, y, z));
             rows_.removeMembers(grid_, c, stripCell(row, lost, ny, nz).cell);
             rows_.appendMembers(grid_, c, stripCell(row, gained, ny, nz));
         });
