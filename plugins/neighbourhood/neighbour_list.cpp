@@ -33,7 +33,7 @@ public:
         static const PluginSchema schema =
             PluginSchema("Neighbourhood", "NeighbourList",
                          "Neighbour lists with a shell; leaving one's shell, the box or (sheared) one's offset window "
-                         "is a particle event. Fastest for dense systems (n sigma^3 >= 0.6).")
+                         "is a particle event. Fastest for dense periodic systems (n sigma^3 >= 0.75).")
                 .real("shell", "0.6", "sigma",
                       "skin added to sigma_max: particles whose centres are within sigma_max + shell are neighbours",
                       1e-6, 10)
