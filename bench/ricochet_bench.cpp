@@ -114,10 +114,20 @@ int main(int argc, char** argv) {
 
     std::string outputNames;
     for (const auto& o : sys.outputs) outputNames += (outputNames.empty() ? "" : ",") + o->type();
+    // The neighbourhood as a plugin spec (TYPE:name=value,...), so that a line says which variant ran.
+    std::string neighbourhoodSpec = sys.neighbourhood->type();
+    {
+        ptree element;
+        ConfigWriter writer(element);
+        sys.neighbourhood->save(writer);
+        char sep = ':';
+        if (auto attributes = element.get_child_optional("<xmlattr>"))
+            for (const auto& [name, value] : *attributes) neighbourhoodSpec += sep + name + "=" + value.data(), sep = ',';
+    }
     std::printf("# N = %zu, n sigma^3 = %.6g (phi = %.4g), alpha %g, shear rate %g, order %s, outputs %s, neighbourhood %s\n",
                 sys.size(), sys.numberDensity(), sys.numberDensity() * M_PI / 6, spec.alpha, spec.shearRate,
                 shuffled ? "shuffled" : "lattice", outputNames.empty() ? "none" : outputNames.c_str(),
-                sys.neighbourhood->type().c_str());
+                neighbourhoodSpec.c_str());
     // One scheduler throughout: a fresh one would rebuild cells from positions, and the particles that sit
     // exactly on a face then all cross at once (a start-up burst that is not what a long run costs).
     // Its collision and event counts accumulate over run() calls (a stop is counted from the call), so each
