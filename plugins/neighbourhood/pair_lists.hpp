@@ -10,11 +10,25 @@
 #include "ricochet/plugin.hpp"
 #include "../simd_support.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <vector>
 
 namespace ricochet {
+
+/// Time at which a point inside a bounding sphere of squared radius radius2, at displacement (dx, dy, dz) from
+/// its centre at local time t and moving at (vx, vy, vz) relative to it, reaches the surface (the
+/// cancellation-free root); +inf at rest; t if it is already out (only by rounding): it leaves now.
+inline double sphereExitTime(double dx, double dy, double dz, double vx, double vy, double vz, double radius2, double t) {
+    const double v2 = (vx * vx + vy * vy) + vz * vz;
+    if (v2 == 0) return INFINITY;
+    const double q = (dx * vx + dy * vy) + dz * vz;
+    const double room = radius2 - ((dx * dx + dy * dy) + dz * dz);
+    if (room <= 0) return t;
+    const double root = std::sqrt(q * q + v2 * room);
+    return t + (q <= 0 ? (root - q) / v2 : room / (q + root));
+}
 
 class PairLists {
 public:

@@ -217,15 +217,8 @@ private:
     /// Time at which p, moving on a straight line, reaches distance sqrt(exitRadius2_) from the moving centre
     /// c (it is inside).
     double exitTime(const Particle& p, const Centre& c) const {
-        const double dx = p.r.x() - xAt(c, p.t), dy = p.r.y() - c.y, dz = p.r.z() - c.z;
-        const double vx = p.v.x() - c.drift, vy = p.v.y(), vz = p.v.z();
-        const double v2 = (vx * vx + vy * vy) + vz * vz;
-        if (v2 == 0) return INFINITY;
-        const double q = (dx * vx + dy * vy) + dz * vz;
-        const double room = exitRadius2_ - ((dx * dx + dy * dy) + dz * dz);
-        if (room <= 0) return p.t;  // already out (only by rounding): leave now
-        const double root = std::sqrt(q * q + v2 * room);
-        return p.t + (q <= 0 ? (root - q) / v2 : room / (q + root));  // the cancellation-free root
+        return sphereExitTime(p.r.x() - xAt(c, p.t), p.r.y() - c.y, p.r.z() - c.z, p.v.x() - c.drift, p.v.y(), p.v.z(),
+                              exitRadius2_, p.t);
     }
 
     /// Whether j's image (., ny, nz) comes within reach of the decider during its window; if so, the image
