@@ -116,14 +116,8 @@ int main(int argc, char** argv) {
     for (const auto& o : sys.outputs) outputNames += (outputNames.empty() ? "" : ",") + o->type();
     // The neighbourhood as a plugin spec (TYPE:name=value,...), so that a line says which variant ran.
     std::string neighbourhoodSpec = sys.neighbourhood->type();
-    {
-        ptree element;
-        ConfigWriter writer(element);
-        sys.neighbourhood->save(writer);
-        char sep = ':';
-        if (auto attributes = element.get_child_optional("<xmlattr>"))
-            for (const auto& [name, value] : *attributes) neighbourhoodSpec += sep + name + "=" + value.data(), sep = ',';
-    }
+    char separator = ':';
+    for (const auto& [name, value] : sys.neighbourhood->parameters()) neighbourhoodSpec += separator + name + "=" + value, separator = ',';
     std::printf("# N = %zu, n sigma^3 = %.6g (phi = %.4g), alpha %g, shear rate %g, order %s, outputs %s, neighbourhood %s\n",
                 sys.size(), sys.numberDensity(), sys.numberDensity() * M_PI / 6, spec.alpha, spec.shearRate,
                 shuffled ? "shuffled" : "lattice", outputNames.empty() ? "none" : outputNames.c_str(),

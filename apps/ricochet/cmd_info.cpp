@@ -15,13 +15,9 @@ namespace {
 /// "Type (name=value, ...)", and the library it came from unless it is built in.
 template <class Kind>
 std::string describePlugin(const Kind& plugin) {
-    ptree element;
-    ConfigWriter writer(element);
-    plugin.save(writer);
     std::string out = plugin.type();
     std::vector<std::string> params;
-    if (auto attrs = element.get_child_optional("<xmlattr>"))
-        for (const auto& [name, value] : *attrs) params.push_back(name + "=" + value.data());
+    for (const auto& [name, value] : plugin.parameters()) params.push_back(name + "=" + value);
     if (!params.empty()) out += " (" + join(params, ", ") + ")";
     const auto* entry = Registry<Kind>::instance().find(plugin.type());
     if (entry && entry->origin != kBuiltIn) out += " from " + entry->origin;

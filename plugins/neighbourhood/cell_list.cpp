@@ -146,8 +146,9 @@ public:
         p.streamTo(now);
         const int axis = int(data / 2);
         const int direction = data % 2 ? 1 : -1;
-        int k[3];
-        grid_.coords(grid_.cellOf(i), k);
+        int from[3], k[3];
+        grid_.coords(grid_.cellOf(i), from);
+        std::copy(from, from + 3, k);
         k[axis] += direction;
         const bool wrapped = k[axis] == grid_.cells(axis) || k[axis] < 0;
         if (k[axis] == grid_.cells(axis)) {
@@ -160,7 +161,7 @@ public:
         if (axis == 1 && sliding_ && (k[1] == 0 || k[1] == grid_.cells(1) - 1) && (direction > 0) == (k[1] == 0))
             k[0] = std::clamp(int(std::floor(p.r.x() / grid_.width(0))), 0, grid_.cells(0) - 1);  // wrapped: x moved by the offset
         const std::uint32_t to = std::uint32_t(grid_.index(k[0], k[1], k[2]));
-        if (stencils_ && to != grid_.cellOf(i)) moveInRows(i, grid_.cellOf(i), to, axis, direction, wrapped);
+        if (stencils_ && to != grid_.cellOf(i)) moveInRows(i, from, k, axis, direction, wrapped);
         grid_.move(i, to);
         return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
     }
@@ -249,18 +250,17 @@ private:
         return {row + std::uint32_t(c), ImageCode::pack(nx, ny, nz)};
     }
 
-    /// Particle i crosses from cell `from` into `to` through a face of `axis` (direction +-1), across the box's
-    /// face if `wrapped`. Inside the box, it leaves the rows of the 9 cells behind `from` and joins those of the
+    /// Particle i crosses from the cell at coordinates a into the one at b through a face of `axis` (direction
+    /// +-1), across the box's face if `wrapped`. Inside the box, it leaves the rows of the 9 cells behind `from` and joins those of the
     /// 9 ahead of `to` (along x next to a sliding boundary, each strip loses a cell at one end and gains one at
     /// the other); across the box's face its images change too, and the two stencils are compared in full.
-    void moveInRows(std::uint32_t i, std::uint32_t from, std::uint32_t to, int axis, int direction, bool wrapped) {
-        int a[3], b[3];
-        grid_.coords(from, a);
-        grid_.coords(to, b);
+    void moveInRows(std::uint32_t i, const int a[3], const int b[3], int axis, int direction, bool wrapped) {
         if (!wrapped && axis == 0) return moveAlongX(i, a, direction);
         const int top = grid_.cells(1) - 1;
         const bool nearSliding = sliding_ && (a[1] == 0 || a[1] == top || b[1] == 0 || b[1] == top);
-        if (wrapped || nearSliding) return rows_.move(i, from, to, stencilsAt(rowsShift_));
+        if (wrapped || nearSliding)
+            return rows_.move(i, std::uint32_t(grid_.index(a[0], a[1], a[2])), std::uint32_t(grid_.index(b[0], b[1], b[2])),
+                              stencilsAt(rowsShift_));
         StencilCell layer[9];
         layerOf(a, axis, -direction, layer);
         rows_.leave(i, layer, 9);

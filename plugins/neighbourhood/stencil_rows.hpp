@@ -16,6 +16,7 @@
 #include "cell_grid.hpp"
 #include "pair_lists.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 

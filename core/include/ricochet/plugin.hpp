@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace ricochet {
@@ -24,6 +26,16 @@ public:
     /// Local times were shifted by -shift (precision rebasing): move stored times with them.
     virtual void onRebase(double /*shift*/) {}
     const std::string& type() const { return schema().type(); }
+    /// The parameters as save() writes them, (name, value) in order: what describes the plugin to a person.
+    std::vector<std::pair<std::string, std::string>> parameters() const {
+        ptree element;
+        ConfigWriter writer(element);
+        save(writer);
+        std::vector<std::pair<std::string, std::string>> out;
+        if (auto attributes = element.get_child_optional("<xmlattr>"))
+            for (const auto& [name, value] : *attributes) out.emplace_back(name, value.data());
+        return out;
+    }
 };
 
 // ---------------------------------------------------------------------------------------------------------
