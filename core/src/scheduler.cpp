@@ -102,6 +102,19 @@ void Scheduler::predict(std::uint32_t i) {
     queue_.update(i, e.time);
 }
 
+void Scheduler::prefetchAhead(std::uint32_t i) const {
+    // Most of an event's time is waiting for memory. The partner's list is read only after this particle's
+    // collision and prediction, too late for the processor to have asked for it; the particle whose event
+    // likely comes next is read only after this whole event.
+    const PendingEvent& e = events_[i];
+    if (e.kind == PendingEvent::Pair) sys_.neighbourhood->prefetch(e.partner);
+    const std::int32_t next = queue_.guessNext();
+    if (next < 0) return;
+    __builtin_prefetch(&sys_.particles[std::uint32_t(next)]);
+    __builtin_prefetch(&events_[std::uint32_t(next)]);
+    sys_.neighbourhood->prefetch(std::uint32_t(next));
+}
+
 bool Scheduler::executeParticleEvent(std::uint32_t i) {
     PendingEvent& e = events_[i];
     if (e.kind == PendingEvent::Pair) {
@@ -228,6 +241,7 @@ void Scheduler::run(const StopCondition& stop, const std::function<void(const Pr
         if (runCollisions_ >= target) break;
         const std::uint32_t i = queue_.top();
         const double particleTime = queue_.time(i);
+        prefetchAhead(i);
         double sampleTime = INFINITY;
         std::size_t sampler = 0;
         for (std::size_t k = 0; k < nextSample_.size(); ++k)

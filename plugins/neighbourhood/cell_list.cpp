@@ -112,6 +112,13 @@ public:
         else copyOut(i, sys_.particles.data(), cells, count, out);
     }
 
+    void prefetch(std::uint32_t i) const override {
+        if (!stencils_) return;  // 27 cells' blocks: more prefetches than they save
+        const std::uint32_t* row = rows_.row(grid_.cellOf(i));
+        __builtin_prefetch(row);
+        __builtin_prefetch(row + 16);
+    }
+
     double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {
         const Particle& p = sys_.particles[i];
         int k[3];

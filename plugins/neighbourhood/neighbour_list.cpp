@@ -83,6 +83,10 @@ public:
         out.view(entries, n);
     }
 
+    void prefetch(std::uint32_t i) const override {
+        __builtin_prefetch(lists_.list(i));
+        __builtin_prefetch(&centre_[i]);
+    }
     double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {
         const Particle& p = sys_.particles[i];
         double best = exitTime(p, centre_[i]);

@@ -106,6 +106,11 @@ public:
         out.view(entries, n);
     }
 
+    void prefetch(std::uint32_t i) const override {
+        __builtin_prefetch(lists_.list(i));
+        __builtin_prefetch(&centre_[i]);
+    }
+
     double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {
         const Particle& p = sys_.particles[i];
         const Centre& c = centre_[i];

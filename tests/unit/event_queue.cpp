@@ -325,3 +325,31 @@ BOOST_AUTO_TEST_CASE(degenerate_tunings_are_sanitised) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_CASE(the_guess_at_the_next_id_is_another_queued_id_and_mostly_right) {
+    // guessNext() only steers prefetches, but what it names must be a queued id other than the top; on a queue
+    // tuned to about one entry per bucket it should mostly be the next one popped.
+    const std::uint32_t n = 1000;
+    EventQueue q;
+    q.reset(n, 0.0, 1.0, 2 * n);
+    BOOST_TEST(q.empty());
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> uniform(0, n);
+    std::vector<bool> queued(n, true);
+    for (std::uint32_t id = 0; id < n; ++id) q.update(id, uniform(rng));
+    std::uint32_t pops = 0, right = 0;
+    while (!q.empty()) {
+        const std::uint32_t top = q.top();
+        const std::int32_t guess = q.guessNext();
+        q.erase(top);
+        queued[top] = false;
+        ++pops;
+        if (guess < 0) continue;
+        BOOST_REQUIRE_NE(std::uint32_t(guess), top);
+        BOOST_REQUIRE(queued[std::uint32_t(guess)]);
+        if (!q.empty() && q.top() == std::uint32_t(guess)) ++right;
+    }
+    BOOST_TEST(pops == n);
+    BOOST_TEST_MESSAGE(right << " of " << pops << " guesses right");
+    BOOST_TEST(right > pops * 6 / 10);
+}

@@ -28,6 +28,14 @@ public:
     /// Id with the earliest (time, id); the queue must not be empty.
     std::uint32_t top();
     double time(std::uint32_t id) const { return nodes_[id].key; }
+    /// After top(): a guess at the id whose event comes next (another of the current bucket, else the first of
+    /// the next few buckets), or -1. A hint for prefetching: often right, never needed to be.
+    std::int32_t guessNext() const {
+        std::int32_t k = head_[current_];
+        if (k == cachedTop_) k = nodes_[k].next;
+        for (std::uint32_t b = current_ + 1; k == kNone && b < nBuckets_ && b <= current_ + 4; ++b) k = head_[b];
+        return k;
+    }
     double width() const { return width_; }
     std::uint32_t buckets() const { return nBuckets_; }
 

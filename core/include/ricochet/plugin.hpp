@@ -221,6 +221,9 @@ public:
     virtual void loadParticleState(const ptree& element, const std::string& where) = 0;
     /// Drops saved per-particle state: the next build() starts from the positions.
     virtual void forgetParticleState() = 0;
+    /// A hint that particle i's event comes soon: what gather and nextEvent will read of it may be fetched
+    /// into the cache now (prefetches only: no effect on any result).
+    virtual void prefetch(std::uint32_t /*i*/) const {}
 };
 
 // ---------------------------------------------------------------------------------------------------------

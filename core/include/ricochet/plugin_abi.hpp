@@ -16,7 +16,7 @@
 
 /// Bumped whenever a public header changes in a way that breaks compiled plugins (a class layout, a virtual
 /// function, a signature). Plugins built against another number are refused, not run.
-#define RICOCHET_PLUGIN_ABI_VERSION 4
+#define RICOCHET_PLUGIN_ABI_VERSION 5
 
 namespace ricochet {
 

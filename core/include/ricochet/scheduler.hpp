@@ -59,6 +59,7 @@ private:
     void tuneQueue();
     void rebase();
     bool executeParticleEvent(std::uint32_t i);
+    void prefetchAhead(std::uint32_t i) const;
     void executeSystemEvent(std::size_t k);
     void updateNextSystemEvent();
 
