@@ -191,7 +191,7 @@ int sweep(const std::vector<std::string>& args) {
     if (vm.count("recombine")) {
         const std::string dir = vm["recombine"].as<std::string>();
         const SweepSpec spec = folderSweep(dir);
-        TaskContext context{&spec, dir, selfExecutable(), false};
+        TaskContext context{&spec, dir, selfExecutable(), false, {}};  // no tasks run: no plugin libraries
         int count = 0;
         for (const auto& t : spec.tasks()) count += recombineTask(context, t);
         std::printf("recombined %d finished tasks\n", count);

@@ -1,0 +1,117 @@
+// memory_latency: what one random memory access costs on this machine, by working-set size. A collision reads
+// a few dozen cache lines at random (the particle, its list, its partners' records, queue nodes); how much
+// that costs depends only on where those lines live, L1, L2, L3 or DRAM, and that is set by N. This program
+// measures it: a chase through a random cyclic permutation of cache lines (each load's address comes from the
+// previous load, so nothing overlaps: the latency), and 8 such chases interleaved (the processor overlaps
+// independent misses: the cost per access when there is parallelism to find). The arrays are in huge pages
+// like the simulation's own large arrays, so the figures include no more TLB misses than a run has.
+//
+//   memory_latency [--min-kib K] [--max-mib M] [--seed S]
+#include "ricochet/huge_pages.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace {
+
+struct alignas(64) Line {
+    std::uint32_t next;
+    char pad[60];
+};
+
+/// A random cycle through all n lines (Sattolo's algorithm), so a chase visits every line once per round.
+void linkRandomCycle(ricochet::LargeVector<Line>& lines, std::uint64_t seed) {
+    const std::uint32_t n = std::uint32_t(lines.size());
+    std::vector<std::uint32_t> order(n);
+    for (std::uint32_t k = 0; k < n; ++k) order[k] = k;
+    std::mt19937_64 rng(seed);
+    for (std::uint32_t k = n - 1; k > 0; --k) {
+        std::uniform_int_distribution<std::uint32_t> pick(0, k - 1);
+        std::swap(order[k], order[pick(rng)]);
+    }
+    for (std::uint32_t k = 0; k < n; ++k) lines[order[k]].next = order[(k + 1) % n];
+}
+
+double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+}
+
+/// Nanoseconds per load: `chains` chases side by side, `steps` loads each.
+double chase(const ricochet::LargeVector<Line>& lines, int chains, std::uint64_t steps) {
+    std::uint32_t at[8];
+    for (int c = 0; c < chains; ++c) at[c] = std::uint32_t((std::uint64_t(c) * lines.size()) / std::uint64_t(chains));
+    const Line* base = lines.data();
+    const auto start = std::chrono::steady_clock::now();
+    if (chains == 1) {
+        std::uint32_t k = at[0];
+        for (std::uint64_t s = 0; s < steps; ++s) k = base[k].next;
+        at[0] = k;
+    } else {
+        for (std::uint64_t s = 0; s < steps; ++s)
+            for (int c = 0; c < 8; ++c) at[c] = base[at[c]].next;
+    }
+    const auto end = std::chrono::steady_clock::now();
+    volatile std::uint32_t sink = at[0];  // keeps the chase from being optimised away
+    (void)sink;
+    return seconds(start, end) * 1e9 / double(steps * std::uint64_t(chains));
+}
+
+void usage() {
+    std::puts(
+        "memory_latency: nanoseconds per random cache-line load, by working-set size\n"
+        "  --min-kib K   smallest working set, KiB (default 16)\n"
+        "  --max-mib M   largest working set, MiB (default 512)\n"
+        "  --seed S      of the random permutation (default 1)\n"
+        "Prints one row per size: ns per dependent load (latency), ns per load with 8 independent chains.");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::uint64_t minKib = 16, maxMib = 512, seed = 1;
+    for (int a = 1; a < argc; ++a) {
+        const std::string arg = argv[a];
+        auto value = [&]() -> std::uint64_t {
+            if (a + 1 >= argc) {
+                std::fprintf(stderr, "memory_latency: %s needs a value\n", arg.c_str());
+                std::exit(2);
+            }
+            char* end = nullptr;
+            const unsigned long long v = std::strtoull(argv[++a], &end, 10);
+            if (!end || *end || v == 0) {
+                std::fprintf(stderr, "memory_latency: %s: '%s' is not a positive integer\n", arg.c_str(), argv[a]);
+                std::exit(2);
+            }
+            return v;
+        };
+        if (arg == "--help" || arg == "-h") return usage(), 0;
+        if (arg == "--min-kib") minKib = value();
+        else if (arg == "--max-mib") maxMib = value();
+        else if (arg == "--seed") seed = value();
+        else {
+            std::fprintf(stderr, "memory_latency: unknown option '%s' (--help lists them)\n", arg.c_str());
+            return 2;
+        }
+    }
+    std::printf("# working_set_kib  ns_per_dependent_load  ns_per_load_8_chains\n");
+    for (std::uint64_t bytes = minKib << 10; bytes <= (maxMib << 20); bytes *= 2) {
+        ricochet::LargeVector<Line> lines(bytes / sizeof(Line));
+        linkRandomCycle(lines, seed);
+        // Enough loads to pass through the set a few times and to last ~0.1 s at least.
+        const std::uint64_t steps = std::max<std::uint64_t>(4 * lines.size(), std::uint64_t(1) << 22);
+        chase(lines, 1, lines.size());  // warm: the set is where it will be during the timing
+        const double latency = chase(lines, 1, steps);
+        const double parallel = chase(lines, 8, steps / 8);
+        std::printf("%10llu  %8.2f  %8.2f\n", (unsigned long long)(bytes >> 10), latency, parallel);
+        std::fflush(stdout);
+    }
+    return 0;
+}
