@@ -87,6 +87,7 @@ public:
         __builtin_prefetch(lists_.list(i));
         __builtin_prefetch(&centre_[i]);
     }
+
     double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {
         const Particle& p = sys_.particles[i];
         double best = exitTime(p, centre_[i]);

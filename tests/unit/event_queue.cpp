@@ -324,8 +324,6 @@ BOOST_AUTO_TEST_CASE(degenerate_tunings_are_sanitised) {
     }
 }
 
-BOOST_AUTO_TEST_SUITE_END()
-
 BOOST_AUTO_TEST_CASE(the_guess_at_the_next_id_is_another_queued_id_and_mostly_right) {
     // guessNext() only steers prefetches, but what it names must be a queued id other than the top; on a queue
     // tuned to about one entry per bucket it should mostly be the next one popped.
@@ -353,3 +351,5 @@ BOOST_AUTO_TEST_CASE(the_guess_at_the_next_id_is_another_queued_id_and_mostly_ri
     BOOST_TEST_MESSAGE(right << " of " << pops << " guesses right");
     BOOST_TEST(right > pops * 6 / 10);
 }
+
+BOOST_AUTO_TEST_SUITE_END()
