@@ -43,7 +43,7 @@ Scheduler::Scheduler(System& system) : sys_(system) {
     // The scheduler owns the pending events while it lives; exportEvents() hands them back.
     if (sys_.pendingEvents.size() == sys_.size()) restoreEvents();
     else predictAll();
-    sys_.pendingEvents.clear();
+    std::vector<PendingEvent>().swap(sys_.pendingEvents);  // freed, not just emptied (24 MB at N = 10^6)
     updateNextSystemEvent();
 }
 

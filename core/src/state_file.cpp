@@ -143,7 +143,7 @@ void loadParticles(System& system, const ptree& element, const std::string& wher
     if (count < 1) throw InputError(where + ": count=" + std::to_string(count) + ": a state needs at least one particle");
     if (count > (long long)UINT32_MAX)
         throw InputError(where + ": count=" + std::to_string(count) + ": more particles than ids (2^32)");
-    std::string text = element.get_value<std::string>();
+    const std::string& text = element.data();  // read in place: at N = 10^6 a copy is 100 MB
     RowReader rows(text, kParticleColumns, where, "particle");
     // Reserve no more than the text can hold (a row is at least 20 characters): a corrupt count must not
     // allocate memory the rows never fill.
@@ -179,7 +179,7 @@ void loadParticles(System& system, const ptree& element, const std::string& wher
 
 void loadEvents(System& system, const ptree& element, const std::string& where) {
     checkColumns(element, kEventColumns, where);
-    std::string text = element.get_value<std::string>();
+    const std::string& text = element.data();
     RowReader rows(text, kEventColumns, where);
     system.pendingEvents.assign(system.size(), PendingEvent{});
     std::size_t n = 0;
@@ -328,7 +328,14 @@ ptree parseXml(const std::string& text, const std::string& path) {
         throw InputError(path + ": elements nested " + std::to_string(depth) + " deep (a state file nests a few levels; at most " +
                          std::to_string(kMaxDepth) + " are read)");
     ptree tree;
-    std::istringstream in(text);
+    // The parser reads from a stream: one over the text as it is, not a std::istringstream (a copy of it).
+    struct TextBuffer : std::streambuf {
+        explicit TextBuffer(const std::string& t) {
+            char* begin = const_cast<char*>(t.data());  // only ever read
+            setg(begin, begin, begin + t.size());
+        }
+    } buffer(text);
+    std::istream in(&buffer);
     try {
         boost::property_tree::read_xml(in, tree, boost::property_tree::xml_parser::trim_whitespace);
     } catch (const boost::property_tree::xml_parser_error& e) {
@@ -340,7 +347,7 @@ ptree parseXml(const std::string& text, const std::string& path) {
 std::string formatXml(const ptree& tree) {
     std::ostringstream out;
     boost::property_tree::write_xml(out, tree, boost::property_tree::xml_writer_make_settings<std::string>(' ', 1));
-    return out.str();
+    return std::move(out).str();
 }
 
 namespace {
@@ -503,7 +510,9 @@ std::unique_ptr<System> stateFromTree(const ptree& tree, const std::string& path
 }
 
 std::unique_ptr<System> loadState(const std::string& path, LoadChecks checks) {
-    return stateFromTree(parseXml(readMaybeCompressed(path), path), path, checks);
+    // Two statements, so that the file's text (126 MB at N = 10^6) is freed before the state is built.
+    const ptree tree = parseXml(readMaybeCompressed(path), path);
+    return stateFromTree(tree, path, checks);
 }
 
 namespace {
@@ -580,11 +589,13 @@ ptree stateToTree(const System& sys) {
     ptree& outputs = root.add("Outputs", "");
     for (const auto& o : sys.outputs) savePlugin(outputs, "Output", *o);
 
-    ptree& particles = root.add("Particles", particleRows(sys));
+    ptree& particles = root.add_child("Particles", ptree());
+    particles.data() = particleRows(sys);  // moved in: a copy is 100 MB at N = 10^6
     particles.put("<xmlattr>.count", sys.size());
     particles.put("<xmlattr>.columns", join(kParticleColumns, " "));
     if (!sys.pendingEvents.empty()) {
-        ptree& events = root.add("Events", eventRows(sys));
+        ptree& events = root.add_child("Events", ptree());
+        events.data() = eventRows(sys);
         events.put("<xmlattr>.columns", join(kEventColumns, " "));
     }
     return tree;
