@@ -5,7 +5,7 @@ find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 # Unit tests: every tests/unit/*.cpp is one Boost.Test suite in one executable.
 file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(unit_tests ${UNIT_SOURCES} support/unit_main.cpp support/test_support.cpp)
-target_link_libraries(unit_tests PRIVATE ricochet_plugins ricochet_core Boost::unit_test_framework)
+target_link_libraries(unit_tests PRIVATE ricochet_plugins ricochet_core Boost::unit_test_framework ZLIB::ZLIB)  # zlib: state_file.cpp checks the compressed bytes
 target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${PROJECT_SOURCE_DIR}/apps/ricochet)
 target_sources(unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/ricochet/generate.cpp ${PROJECT_SOURCE_DIR}/apps/ricochet/generate_dsmc.cpp)
 add_test(NAME unit COMMAND unit_tests --log_level=test_suite --report_level=short)

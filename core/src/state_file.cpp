@@ -56,18 +56,58 @@ std::string gunzip(const std::string& bytes, const std::string& path) {
     return out;
 }
 
+/// A stream buffer that gzip-compresses what is written through it into `out`, a chunk at a time, so that a
+/// large text need never exist uncompressed (a state of 10^6 particles is 126 MB of XML, 37 MB compressed).
+/// A fixed header (no file name, no time stamp) so equal states give equal files byte for byte; deflate's output
+/// does not depend on how its input and output are cut into chunks, so this writes the bytes gzip() does.
+class GzipBuffer : public std::streambuf {
+public:
+    explicit GzipBuffer(std::string& out) : out_(out) {
+        deflateInit2(&z_, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
+        setp(in_, in_ + sizeof in_);
+    }
+    ~GzipBuffer() override { deflateEnd(&z_); }
+    GzipBuffer(const GzipBuffer&) = delete;
+    GzipBuffer& operator=(const GzipBuffer&) = delete;
+    /// Compresses what is left and ends the stream.
+    void finish() { deflateChunk(Z_FINISH); }
+
+protected:
+    int_type overflow(int_type c) override {
+        deflateChunk(Z_NO_FLUSH);
+        if (!traits_type::eq_int_type(c, traits_type::eof())) {
+            *pptr() = traits_type::to_char_type(c);
+            pbump(1);
+        }
+        return traits_type::not_eof(c);
+    }
+
+private:
+    void deflateChunk(int flush) {
+        z_.next_in = reinterpret_cast<Bytef*>(pbase());
+        z_.avail_in = uInt(pptr() - pbase());
+        int rc = Z_OK;
+        do {
+            const std::size_t used = out_.size();
+            out_.resize(used + kOutChunk);
+            z_.next_out = reinterpret_cast<Bytef*>(out_.data() + used);
+            z_.avail_out = uInt(kOutChunk);
+            rc = deflate(&z_, flush);
+            out_.resize(used + kOutChunk - z_.avail_out);
+        } while (z_.avail_in > 0 || (flush == Z_FINISH && rc != Z_STREAM_END));
+        setp(in_, in_ + sizeof in_);
+    }
+    static constexpr std::size_t kOutChunk = std::size_t(1) << 16;
+    z_stream z_{};
+    std::string& out_;
+    char in_[1 << 16];
+};
+
 std::string gzip(const std::string& bytes) {
-    // A fixed header (no file name, no time stamp) so equal states give equal files byte for byte.
-    z_stream z{};
-    deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
-    std::string out(deflateBound(&z, uLong(bytes.size())) + 64, '\0');
-    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
-    z.avail_in = uInt(bytes.size());
-    z.next_out = reinterpret_cast<Bytef*>(out.data());
-    z.avail_out = uInt(out.size());
-    deflate(&z, Z_FINISH);
-    out.resize(z.total_out);
-    deflateEnd(&z);
+    std::string out;
+    GzipBuffer buffer(out);
+    buffer.sputn(bytes.data(), std::streamsize(bytes.size()));
+    buffer.finish();
     return out;
 }
 
@@ -263,7 +303,20 @@ void checkWritable(const std::string& path) {
         throw InputError(path + ": cannot write in the folder '" + folder + "' (" + std::strerror(errno) + ")");
 }
 
+namespace {
+/// writeAtomically's work, for bytes that are already as they go to disk (compressed if the name says so).
+void writeEncodedAtomically(const std::vector<std::pair<std::string, std::string>>& files);
+}  // namespace
+
 void writeAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
+    std::vector<std::pair<std::string, std::string>> encoded;
+    encoded.reserve(files.size());
+    for (const auto& [path, bytes] : files) encoded.emplace_back(path, endsWith(path, ".gz") ? gzip(bytes) : bytes);
+    writeEncodedAtomically(encoded);
+}
+
+namespace {
+void writeEncodedAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
     // Phase 1: every file to a temporary next to its target (or in place, for devices and pipes). Any failure
     // removes the temporaries written so far: no target has been touched yet.
     std::vector<std::string> temporaries(files.size());
@@ -272,8 +325,7 @@ void writeAtomically(const std::vector<std::pair<std::string, std::string>>& fil
             if (!temporaries[k].empty()) std::remove(temporaries[k].c_str());
     };
     for (std::size_t k = 0; k < files.size(); ++k) {
-        const auto& [path, bytes] = files[k];
-        const std::string data = endsWith(path, ".gz") ? gzip(bytes) : bytes;
+        const auto& [path, data] = files[k];
         if (isDirectory(path)) {
             abandon(k);
             throw InputError(path + ": cannot write: it is a directory");
@@ -298,6 +350,8 @@ void writeAtomically(const std::vector<std::pair<std::string, std::string>>& fil
         }
     }
 }
+
+}  // namespace
 
 void writeAtomically(const std::string& path, const std::string& bytes) { writeAtomically({{path, bytes}}); }
 
@@ -601,6 +655,19 @@ ptree stateToTree(const System& sys) {
     return tree;
 }
 
-void saveState(const System& system, const std::string& path) { writeAtomically(path, formatXml(stateToTree(system))); }
+void saveState(const System& system, const std::string& path) {
+    if (!endsWith(path, ".gz")) return writeAtomically(path, formatXml(stateToTree(system)));
+    // Formatted straight into the compressor: the XML never exists uncompressed as a whole.
+    std::string compressed;
+    {
+        const ptree tree = stateToTree(system);
+        GzipBuffer buffer(compressed);
+        std::ostream out(&buffer);
+        boost::property_tree::write_xml(out, tree, boost::property_tree::xml_writer_make_settings<std::string>(' ', 1));
+        out.flush();
+        buffer.finish();
+    }
+    writeEncodedAtomically({{path, compressed}});
+}
 
 }  // namespace ricochet

@@ -7,6 +7,7 @@
 #include "test_support.hpp"
 
 #include <boost/test/unit_test.hpp>
+#include <zlib.h>
 #include "expect_error.hpp"
 
 #include <filesystem>
@@ -104,6 +105,39 @@ BOOST_AUTO_TEST_CASE(fresh_state_round_trips_byte_for_byte) {
     BOOST_TEST(((unsigned char)gz[0] == 0x1f && (unsigned char)gz[1] == 0x8b));
     BOOST_TEST(readMaybeCompressed(dir / "a.xml.gz") == test::readFile(dir / "a.xml"));
     BOOST_TEST(gz.size() < test::readFile(dir / "a.xml").size());
+}
+
+/// The whole text deflated in one call, with the state file's settings (level 6, gzip wrapper with a fixed
+/// header, 32 KiB window, memLevel 8): how state files were compressed before they were streamed.
+std::string gzipAtOnce(const std::string& text) {
+    z_stream z{};
+    deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
+    std::string out(deflateBound(&z, uLong(text.size())) + 64, '\0');
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
+    z.avail_in = uInt(text.size());
+    z.next_out = reinterpret_cast<Bytef*>(out.data());
+    z.avail_out = uInt(out.size());
+    BOOST_REQUIRE(deflate(&z, Z_FINISH) == Z_STREAM_END);
+    out.resize(z.total_out);
+    deflateEnd(&z);
+    return out;
+}
+
+BOOST_AUTO_TEST_CASE(a_state_compressed_as_it_is_formatted_equals_its_xml_compressed_at_once) {
+    // saveState formats a .gz state straight into the compressor, 64 KiB at a time, and writeAtomically feeds it
+    // a whole text; both must give the bytes of one deflate call over the whole text, so that files stay what
+    // they were before streaming (and equal states equal files). Over ~10 chunks here.
+    Dir dir;
+    auto sys = test::lattice(10, 10, 10, 0.45, 0.9, 3);
+    saveState(*sys, dir / "big.xml");
+    saveState(*sys, dir / "big.xml.gz");
+    const std::string xml = test::readFile(dir / "big.xml");
+    BOOST_REQUIRE(xml.size() > 8 * 65536);
+    writeAtomically(dir / "copy.xml.gz", xml);
+    const std::string once = gzipAtOnce(xml);
+    BOOST_TEST((test::readFile(dir / "big.xml.gz") == once));
+    BOOST_TEST((test::readFile(dir / "copy.xml.gz") == once));
+    BOOST_TEST((readMaybeCompressed(dir / "big.xml.gz") == xml));
 }
 
 BOOST_AUTO_TEST_CASE(running_state_round_trips_byte_for_byte_through_a_scheduler) {
