@@ -94,6 +94,7 @@ private:
             z_.avail_out = uInt(kOutChunk);
             rc = deflate(&z_, flush);
             out_.resize(used + kOutChunk - z_.avail_out);
+            if (rc == Z_STREAM_ERROR) throw RunError("internal error: zlib refused to compress a state");
         } while (z_.avail_in > 0 || (flush == Z_FINISH && rc != Z_STREAM_END));
         setp(in_, in_ + sizeof in_);
     }
