@@ -58,8 +58,9 @@ std::string gunzip(const std::string& bytes, const std::string& path) {
 
 /// A stream buffer that gzip-compresses what is written through it into `out`, a chunk at a time, so that a
 /// large text need never exist uncompressed (a state of 10^6 particles is 126 MB of XML, 37 MB compressed).
-/// A fixed header (no file name, no time stamp) so equal states give equal files byte for byte; deflate's output
-/// does not depend on how its input and output are cut into chunks, so this writes the bytes gzip() does.
+/// A fixed header (no file name, no time stamp) so equal states give equal files byte for byte. Deflate's output
+/// does not depend on how its input and output are cut into chunks: these are the bytes one deflate call over
+/// the whole text gives, as files were written before (tests/unit/state_file.cpp compares the two).
 class GzipBuffer : public std::streambuf {
 public:
     explicit GzipBuffer(std::string& out) : out_(out) {
