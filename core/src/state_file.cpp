@@ -400,9 +400,16 @@ ptree parseXml(const std::string& text, const std::string& path) {
     return tree;
 }
 
+namespace {
+/// The state file's layout: one space of indent per level.
+void writeXml(std::ostream& out, const ptree& tree) {
+    boost::property_tree::write_xml(out, tree, boost::property_tree::xml_writer_make_settings<std::string>(' ', 1));
+}
+}  // namespace
+
 std::string formatXml(const ptree& tree) {
     std::ostringstream out;
-    boost::property_tree::write_xml(out, tree, boost::property_tree::xml_writer_make_settings<std::string>(' ', 1));
+    writeXml(out, tree);
     return std::move(out).str();
 }
 
@@ -660,16 +667,15 @@ ptree stateToTree(const System& sys) {
 void saveState(const System& system, const std::string& path) {
     if (!endsWith(path, ".gz")) return writeAtomically(path, formatXml(stateToTree(system)));
     // Formatted straight into the compressor: the XML never exists uncompressed as a whole.
-    std::string compressed;
+    std::vector<std::pair<std::string, std::string>> file(1, {path, std::string()});
     {
         const ptree tree = stateToTree(system);
-        GzipBuffer buffer(compressed);
+        GzipBuffer buffer(file[0].second);
         std::ostream out(&buffer);
-        boost::property_tree::write_xml(out, tree, boost::property_tree::xml_writer_make_settings<std::string>(' ', 1));
-        out.flush();
+        writeXml(out, tree);
         buffer.finish();
     }
-    writeEncodedAtomically({{path, compressed}});
+    writeEncodedAtomically(file);
 }
 
 }  // namespace ricochet
