@@ -8,9 +8,11 @@
 #   bench/side_by_side.sh /tmp/base/build build 12 --cells 20 --phi 0.45 --collisions 10 --per-particle --repeat 2 --no-output
 #
 # Each build's benchmark finds its own libricochet_core.so (RUNPATH), so keep both build trees as they are
-# while it runs. See bench/compare_builds.sh for the sequential, best-of form.
+# while it runs. See bench/compare_builds.sh for the sequential, best-of form. OLD_ENV and NEW_ENV, if set,
+# are put in the environment of each side: one build against itself on two vector paths is
+#   OLD_ENV=RICOCHET_SIMD=off NEW_ENV=RICOCHET_SIMD=avx2 bench/side_by_side.sh build build 12 --cells 20 ...
 set -euo pipefail
-[ $# -ge 3 ] || { sed -n '2,11p' "$0"; exit 2; }
+[ $# -ge 3 ] || { sed -n '2,13p' "$0"; exit 2; }
 old="$1/bench/ricochet_bench"; new="$2/bench/ricochet_bench"; rounds="$3"; shift 3
 for b in "$old" "$new"; do [ -x "$b" ] || { echo "side_by_side: no $b (build it first)"; exit 2; }; done
 command -v taskset > /dev/null || { echo "side_by_side: needs taskset (util-linux)"; exit 2; }
@@ -18,8 +20,8 @@ work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 rate() { sed -n 's/^RESULT.* collisions_per_s=\([^ ]*\).*/\1/p' "$1"; }
 for r in $(seq "$rounds"); do
   a=$(( r % 2 )); b=$(( 1 - a ))
-  taskset -c "$a" "$old" "$@" > "$work/old" 2>&1 &
-  taskset -c "$b" "$new" "$@" > "$work/new" 2>&1 &
+  env ${OLD_ENV:-} taskset -c "$a" "$old" "$@" > "$work/old" 2>&1 &
+  env ${NEW_ENV:-} taskset -c "$b" "$new" "$@" > "$work/new" 2>&1 &
   wait
   o=$(rate "$work/old"); n=$(rate "$work/new")
   [ -n "$o" ] && [ -n "$n" ] || { echo "side_by_side: a run gave no RESULT line:"; cat "$work/old" "$work/new"; exit 1; }

@@ -49,7 +49,7 @@ public:
 
     NeighbourList(const Config& config, System& system)
         : sys_(system), shell_(config.real("shell")), windowCells_(int(config.integer("window"))),
-          simd_(config.boolean("simd")), vectorised_(simd_ && processorHasAvx512()) {}
+          simd_(config.boolean("simd")), simdLevel_(simdLevel(simd_)) {}
 
     const PluginSchema& schema() const override { return describe(); }
     void save(ConfigWriter& out) const override {
@@ -341,7 +341,7 @@ private:
     void visitCell(std::uint32_t i, int cell, int nx, int ny, int nz, Visit& visit) const {
 #ifdef RICOCHET_AVX512
         if constexpr (std::is_same_v<std::decay_t<Visit>, AppendWithinCutoff>)
-            if (vectorised_ && !(sliding_ && ny)) return appendWithinAvx512(visit, cell, nx, ny, nz);
+            if (simdLevel_ == SimdLevel::Avx512 && !(sliding_ && ny)) return appendWithinAvx512(visit, cell, nx, ny, nz);
 #endif
         const std::uint32_t* block = grid_.block(std::size_t(cell));
         const std::uint8_t image = ImageCode::pack(nx, ny, nz);
@@ -428,7 +428,10 @@ private:
     /// Offset window of a boundary-row particle, in grid cells. At least 2, so that a window that starts a
     /// rounding error early still lasts a cell: no rebuild loops at one instant.
     int windowCells_;
-    bool simd_, vectorised_;  ///< simd: the parameter; vectorised: and the processor has AVX-512
+    bool simd_;  ///< the parameter
+    /// What the rebuild scans use: the parameter, the processor and RICOCHET_SIMD. There is no AVX2 scan: 4 at a
+    /// time (gathered or loaded one by one) measured no faster than the scalar loop, which waits for the centres.
+    SimdLevel simdLevel_;
     double cutoff2_ = 0, exitRadius2_ = 0, windowMargin_ = 0;
     bool sliding_ = false;
     // Per particle (saved): the centre of its bounding sphere, the sequence number of its last rebuild, and

@@ -58,7 +58,7 @@ public:
 
     ShearedNeighbourList(const Config& config, System& system)
         : sys_(system), shell_(config.real("shell")), strainWindow_(config.real("strain_window")),
-          simd_(config.boolean("simd")), vectorised_(simd_ && processorHasAvx512()) {}
+          simd_(config.boolean("simd")), vectorised_(simdLevel(simd_) == SimdLevel::Avx512) {}
 
     const PluginSchema& schema() const override { return describe(); }
     void save(ConfigWriter& out) const override {

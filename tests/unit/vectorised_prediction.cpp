@@ -1,15 +1,20 @@
-// The AVX-512 hot loops (HardSphere predictions and NeighbourList rebuilds; simd = true, the default, where
-// the processor has it) give the same trajectory to the last bit as the scalar ones (simd = false):
-// periodic images, Lees-Edwards, inelastic; with the lists' packed candidates, CellList's gathered ones and
-// CellList's stencil rows (which hold the particle itself).
+// The vector hot loops (HardSphere predictions and NeighbourList rebuilds, AVX-512 or AVX2; simd = true, the
+// default, where the processor has them) give the same trajectory to the last bit as the scalar ones
+// (simd = false): periodic images, Lees-Edwards, inelastic; with the lists' packed candidates, CellList's
+// gathered ones and CellList's stencil rows (which hold the particle itself). Every level the processor has
+// is checked, each selected through RICOCHET_SIMD.
 #include "generate.hpp"
 #include "ricochet/scheduler.hpp"
 #include "test_support.hpp"
 
+#include "../../plugins/simd_support.hpp"
+
 #include <boost/test/unit_test.hpp>
 
+#include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 
 using namespace ricochet;
 
@@ -22,10 +27,26 @@ std::unique_ptr<System> make(const LatticeSpec& spec, const std::string& interac
     return sys;
 }
 
-/// Runs the same start with both prediction paths; every particle must agree bit for bit.
-void sameBits(const LatticeSpec& spec, const std::string& alpha, std::uint64_t collisions, const std::string& neighbourhood) {
-    BOOST_TEST_CONTEXT(neighbourhood) {
+/// RICOCHET_SIMD set for the life of the object (the plugins read it when they are made).
+struct SimdCap {
+    explicit SimdCap(const char* level) { setenv("RICOCHET_SIMD", level, 1); }
+    ~SimdCap() { unsetenv("RICOCHET_SIMD"); }
+};
+
+/// The vector levels this processor has.
+std::vector<SimdLevel> vectorLevels() {
+    std::vector<SimdLevel> levels;
+    if (processorSimdLevel() >= SimdLevel::Avx2) levels.push_back(SimdLevel::Avx2);
+    if (processorSimdLevel() >= SimdLevel::Avx512) levels.push_back(SimdLevel::Avx512);
+    return levels;
+}
+
+/// Runs the same start with a vector level and with the scalar paths; every particle must agree bit for bit.
+void sameBits(const LatticeSpec& spec, const std::string& alpha, std::uint64_t collisions, const std::string& neighbourhood,
+              SimdLevel level) {
+    BOOST_TEST_CONTEXT(neighbourhood << ", " << simdLevelName(level)) {
     const bool lists = neighbourhood == "NeighbourList";
+    const SimdCap cap(simdLevelName(level));
     auto vectorised = make(spec, "HardSphere:alpha=" + alpha, neighbourhood);
     auto scalar = make(spec, "HardSphere:alpha=" + alpha + ",simd=false", lists ? "NeighbourList:simd=false" : neighbourhood);
     for (System* sys : {vectorised.get(), scalar.get()}) Scheduler(*sys).run(test::collisions(collisions));
@@ -42,12 +63,21 @@ const char* const kNeighbourhoods[] = {"NeighbourList", "CellList", "CellList:st
 
 }  // namespace
 
-BOOST_AUTO_TEST_CASE(reports_the_path_taken) {
-#if defined(__x86_64__) && defined(__GNUC__)
-    BOOST_TEST_MESSAGE("AVX-512 prediction available on this processor: "
-                       << (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") ? "yes" : "no"));
-#endif
-    BOOST_TEST(true);
+BOOST_AUTO_TEST_CASE(reports_the_paths_taken) {
+    BOOST_TEST_MESSAGE("vector paths checked on this processor: " << vectorLevels().size()
+                       << " (widest: " << simdLevelName(processorSimdLevel()) << ")");
+    BOOST_TEST(int(simdLevel(false)) == int(SimdLevel::Scalar));
+    const SimdCap cap("off");
+    BOOST_TEST(int(simdLevel()) == int(SimdLevel::Scalar));
+}
+
+BOOST_AUTO_TEST_CASE(the_environment_caps_the_level_and_a_bad_value_is_an_error) {
+    {
+        const SimdCap cap("avx2");
+        BOOST_TEST(int(simdLevel()) == int(std::min(SimdLevel::Avx2, processorSimdLevel())));
+    }
+    const SimdCap cap("sse9");
+    BOOST_CHECK_THROW(simdLevel(), InputError);
 }
 
 BOOST_AUTO_TEST_CASE(periodic_dense_small_box_same_bits) {
@@ -55,7 +85,8 @@ BOOST_AUTO_TEST_CASE(periodic_dense_small_box_same_bits) {
     spec.cells = {5, 5, 5};  // N = 500, L = 8.2: a quarter of the candidates are images
     spec.density = 0.9;
     spec.seed = 11;
-    for (const char* neighbourhood : kNeighbourhoods) sameBits(spec, "1", 60000, neighbourhood);
+    for (SimdLevel level : vectorLevels())
+        for (const char* neighbourhood : kNeighbourhoods) sameBits(spec, "1", 60000, neighbourhood, level);
 }
 
 BOOST_AUTO_TEST_CASE(sheared_inelastic_same_bits) {
@@ -65,5 +96,6 @@ BOOST_AUTO_TEST_CASE(sheared_inelastic_same_bits) {
     spec.alpha = 0.7;
     spec.shearRate = 1;
     spec.seed = 12;
-    for (const char* neighbourhood : kNeighbourhoods) sameBits(spec, "0.7", 60000, neighbourhood);
+    for (SimdLevel level : vectorLevels())
+        for (const char* neighbourhood : kNeighbourhoods) sameBits(spec, "0.7", 60000, neighbourhood, level);
 }
