@@ -7,7 +7,6 @@ add_library(ricochet_core SHARED
   src/state_file.cpp
   src/system.cpp
   src/scheduler.cpp
-  src/event_queue.cpp
   src/block_average.cpp
   src/text_util.cpp
   src/diagnostics.cpp

@@ -47,16 +47,17 @@ Scheduler::Scheduler(System& system) : sys_(system) {
     updateNextSystemEvent();
 }
 
-void Scheduler::tuneQueue() {
+void Scheduler::tuneQueue(double shift) {
     // Bucket width from the density of the earliest pending events, so a bucket near the front holds about
     // one event: the k-th earliest of N events lies at about k / (event rate). (The mean time to the next
     // event is no good: its long tail of far crossings and stale predictions made buckets near the front
     // hold hundreds of events at N = 10^6.) Tuning changes speed only, never the order of events.
     const std::uint32_t n = std::uint32_t(std::max<std::size_t>(sys_.size(), 1));
     std::vector<double> ahead;
-    ahead.reserve(events_.size());
-    for (const auto& e : events_)
-        if (std::isfinite(e.time)) ahead.push_back(e.time - sys_.now);
+    ahead.reserve(sys_.size());
+    queue_.forEachKey([&](double key) {
+        if (std::isfinite(key)) ahead.push_back(key - shift - sys_.now);
+    });
     double width = 1.0 / n;
     if (!ahead.empty()) {
         const std::size_t k = std::max<std::size_t>(1, ahead.size() / 16);
@@ -64,23 +65,31 @@ void Scheduler::tuneQueue() {
         const double front = ahead[k - 1];
         if (front > 0 && std::isfinite(front)) width = front / double(k);
     }
-    queue_.reset(n, sys_.now, width, 2 * n);
-    for (std::uint32_t i = 0; i < n; ++i) queue_.update(i, events_[i].time);
+    queue_.shiftAndRespread(shift, sys_.now, width, 2 * n);
 }
 
 void Scheduler::predictAll() {
-    events_.assign(sys_.size(), PendingEvent{});
     queue_.reset(std::uint32_t(sys_.size()), sys_.now, 1.0, 1);
     for (std::uint32_t i = 0; i < sys_.size(); ++i) predict(i);
     tuneQueue();
 }
 
 void Scheduler::restoreEvents() {
-    events_.assign(sys_.pendingEvents.begin(), sys_.pendingEvents.end());
+    queue_.reset(std::uint32_t(sys_.size()), sys_.now, 1.0, 1);
+    for (std::uint32_t i = 0; i < sys_.size(); ++i) {
+        const PendingEvent& e = sys_.pendingEvents[i];
+        queue_.update(i, e.time, ScheduledEvent{e.partner, e.partnerCount, e.kind});
+    }
     tuneQueue();
 }
 
-void Scheduler::exportEvents() { sys_.pendingEvents.assign(events_.begin(), events_.end()); }
+void Scheduler::exportEvents() {
+    sys_.pendingEvents.resize(sys_.size());
+    for (std::uint32_t i = 0; i < sys_.size(); ++i) {
+        const ScheduledEvent& e = queue_.payload(i);
+        sys_.pendingEvents[i] = PendingEvent{queue_.time(i), e.kind, e.partner, e.partnerCount};
+    }
+}
 
 void Scheduler::predict(std::uint32_t i) {
     if (streams_) sys_.particles[i].streamTo(sys_.now);
@@ -92,31 +101,29 @@ void Scheduler::predict(std::uint32_t i) {
     const double crossing = sys_.neighbourhood->nextEvent(i, sys_.now, data);
     candidates_.horizon = crossing;  // a pair event must be no later than the crossing to be scheduled
     const PairEvent pair = sys_.interaction->predict(i, candidates_, sys_.now);
-    PendingEvent& e = events_[i];
     if (pair.time <= crossing && std::isfinite(pair.time))
-        e = {pair.time, PendingEvent::Pair, pair.partner, sys_.particles[pair.partner].count};
+        queue_.update(i, pair.time, {pair.partner, sys_.particles[pair.partner].count, PendingEvent::Pair});
     else if (std::isfinite(crossing))
-        e = {crossing, PendingEvent::Neighbourhood, data, 0};
+        queue_.update(i, crossing, {data, 0, PendingEvent::Neighbourhood});
     else
-        e = PendingEvent{};
-    queue_.update(i, e.time);
+        queue_.update(i, INFINITY, ScheduledEvent{});
 }
 
 void Scheduler::prefetchAhead(std::uint32_t i) const {
     // Most of an event's time is waiting for memory. The partner's list is read only after this particle's
     // collision and prediction, too late for the processor to have asked for it; the particle whose event
     // likely comes next is read only after this whole event.
-    const PendingEvent& e = events_[i];
+    const ScheduledEvent& e = queue_.payload(i);
     if (e.kind == PendingEvent::Pair) sys_.neighbourhood->prefetch(e.partner);
     const std::int32_t next = queue_.guessNext();
     if (next < 0) return;
     __builtin_prefetch(&sys_.particles[std::uint32_t(next)]);
-    __builtin_prefetch(&events_[std::uint32_t(next)]);
+    queue_.prefetch(std::uint32_t(next));
     sys_.neighbourhood->prefetch(std::uint32_t(next));
 }
 
 bool Scheduler::executeParticleEvent(std::uint32_t i) {
-    PendingEvent& e = events_[i];
+    const ScheduledEvent e = queue_.payload(i);  // a copy: predict(i) overwrites it
     if (e.kind == PendingEvent::Pair) {
         const std::uint32_t j = e.partner;
         if (sys_.particles[j].count != e.partnerCount) {  // the partner moved on since: stale
@@ -198,7 +205,6 @@ void Scheduler::rebase() {
     const double shift = sys_.now;
     if (shift == 0) return;
     for (auto& p : sys_.particles) p.t -= shift;
-    for (auto& e : events_) e.time -= shift;
     for (double& t : nextSample_) t -= shift;
     sys_.timeOrigin += shift;
     sys_.now = 0;
@@ -208,7 +214,7 @@ void Scheduler::rebase() {
     sys_.neighbourhood->onRebase(shift);
     for (auto& e : sys_.systemEvents) e->onRebase(shift);
     for (auto& o : sys_.outputs) o->onRebase(shift);
-    tuneQueue();
+    tuneQueue(shift);  // the queued times too
     updateNextSystemEvent();
 }
 

@@ -71,7 +71,7 @@ public:
     std::size_t size() const { return ref_.size(); }
     std::uint32_t n() const { return n_; }
     std::size_t tops() const { return tops_; }
-    EventQueue& queue() { return q_; }
+    EventQueue<>& queue() { return q_; }
 
 private:
     void check(const char* what) {
@@ -82,7 +82,7 @@ private:
     }
 
     std::uint32_t n_;
-    EventQueue q_;
+    EventQueue<> q_;
     std::set<std::pair<double, std::uint32_t>> ref_;
     std::vector<double> key_;
     std::vector<bool> in_;
@@ -181,7 +181,7 @@ BOOST_AUTO_TEST_CASE(large_time_offset_keeps_order) {
 
 BOOST_AUTO_TEST_CASE(ties_are_broken_by_id) {
     for (const Tuning& t : kTunings) {
-        EventQueue q;
+        EventQueue<> q;
         q.reset(50, 0.0, t.width, t.buckets);
         // Insert in a scrambled order, all at the same time.
         for (std::uint32_t k = 0; k < 50; ++k) q.update((k * 37) % 50, 2.5);
@@ -196,7 +196,7 @@ BOOST_AUTO_TEST_CASE(ties_are_broken_by_id) {
 BOOST_AUTO_TEST_CASE(all_infinite_then_finite) {
     for (const Tuning& t : kTunings) {
         BOOST_TEST_CONTEXT("width " << t.width << ", buckets " << t.buckets) {
-            EventQueue q;
+            EventQueue<> q;
             q.reset(10, 0.0, t.width, t.buckets);
             for (std::uint32_t k : {7u, 3u, 9u, 4u}) q.update(k, kInf);
             BOOST_TEST(q.size() == 4u);
@@ -220,7 +220,7 @@ BOOST_AUTO_TEST_CASE(all_infinite_then_finite) {
 
 BOOST_AUTO_TEST_CASE(update_of_the_top_to_earlier_and_later_times) {
     for (const Tuning& t : kTunings) {
-        EventQueue q;
+        EventQueue<> q;
         q.reset(4, 0.0, t.width, t.buckets);
         q.update(0, 3.0);
         q.update(1, 2.0);
@@ -264,7 +264,7 @@ BOOST_AUTO_TEST_CASE(window_advances_far_into_the_future) {
 
 BOOST_AUTO_TEST_CASE(reset_for_retuning_preserves_the_order) {
     // The scheduler re-tunes by reset + re-insert of every entry (rebasing); a fresh reset forgets everything.
-    EventQueue q;
+    EventQueue<> q;
     q.reset(5, 0.0, 1.0, 4);
     q.update(1, 1.0);
     q.update(2, 0.5);
@@ -311,7 +311,7 @@ BOOST_AUTO_TEST_CASE(a_mistuned_queue_retunes_itself_and_keeps_the_order) {
 
 BOOST_AUTO_TEST_CASE(degenerate_tunings_are_sanitised) {
     for (double width : {0.0, -1.0, kInf, std::nan("")}) {
-        EventQueue q;
+        EventQueue<> q;
         q.reset(3, 0.0, width, 0);
         BOOST_TEST(q.buckets() >= 1u);
         BOOST_TEST((q.width() > 0 && std::isfinite(q.width())));
@@ -328,7 +328,7 @@ BOOST_AUTO_TEST_CASE(the_guess_at_the_next_id_is_another_queued_id_and_mostly_ri
     // guessNext() only steers prefetches, but what it names must be a queued id other than the top; on a queue
     // tuned to about one entry per bucket it should mostly be the next one popped.
     const std::uint32_t n = 1000;
-    EventQueue q;
+    EventQueue<> q;
     q.reset(n, 0.0, 1.0, 2 * n);
     BOOST_TEST(q.empty());
     std::mt19937_64 rng(3);

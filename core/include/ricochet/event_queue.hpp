@@ -9,19 +9,44 @@
 // The width the owner chooses suits the entries pending at that moment (a fresh lattice, say), not always
 // those of later on: the queue watches the scans of its current bucket and, if they stay long (or the
 // buckets it skips stay many), re-tunes itself by the owner's rule, at most once per size() scans.
+//
+// Each id's node also holds the owner's Payload (the scheduler's: what the event is), so that writing an
+// event and queueing it touch one cache line, not two.
 #include "ricochet/huge_pages.hpp"
 
+#include <algorithm>
+#include <bit>
+#include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace ricochet {
 
+struct NoPayload {};
+
+template <class Payload = NoPayload>
 class EventQueue {
 public:
     /// `size` ids; window of `buckets` buckets of width `width` starting at `start`.
     void reset(std::uint32_t size, double start, double width, std::uint32_t buckets);
-    /// Inserts or moves id to `time` (time >= the last popped time).
-    void update(std::uint32_t id, double time);
+    /// Inserts or moves id to `time` (time >= the last popped time), with what the owner keeps with it.
+    void update(std::uint32_t id, double time, const Payload& payload = {}) {
+        nodes_[id].payload = payload;
+        move(id, time);
+    }
+    const Payload& payload(std::uint32_t id) const { return nodes_[id].payload; }
+    /// Subtracts `shift` from every key (the owner's time origin moved), then spreads the entries over a new
+    /// window of `buckets` buckets of `width` from `start`.
+    void shiftAndRespread(double shift, double start, double width, std::uint32_t buckets);
+    /// Every queued key (for the owner's tuning rule).
+    template <class Visit>
+    void forEachKey(Visit&& visit) const {
+        for (const Node& node : nodes_)
+            if (node.prev != kAbsent) visit(node.key);
+    }
+    /// Asks the memory system for id's node (it is about to be read).
+    void prefetch(std::uint32_t id) const { __builtin_prefetch(&nodes_[id]); }
     void erase(std::uint32_t id);
     bool empty() const { return count_ == 0; }
     std::uint32_t size() const { return count_; }
@@ -42,6 +67,7 @@ public:
 private:
     static constexpr std::int32_t kNone = -1;
     static constexpr std::int32_t kAbsent = -2;  ///< the prev of an id not in the queue
+    void move(std::uint32_t id, double time);
     std::uint32_t bucketOf(double time) const;
     void link(std::uint32_t id, std::uint32_t bucket);
     void unlink(std::uint32_t id);
@@ -56,13 +82,17 @@ private:
         return ka < kb || (ka == kb && a < b);
     }
 
-    /// Everything about one id in one place, 16 bytes: an update touches one cache line, never two. Its
-    /// bucket is not stored: a queued node is always in bucketOf(key) (the clamp to current_ included, as
-    /// buckets before current_ are empty; advanceWindow and respread re-link every node they move).
-    struct alignas(16) Node {
+    /// Everything about one id in one place, 16 or 32 bytes (a power of two: an update touches one cache
+    /// line, never two). Its bucket is not stored: a queued node is always in bucketOf(key) (the clamp to
+    /// current_ included, as buckets before current_ are empty; advanceWindow and respread re-link every node
+    /// they move).
+    static constexpr std::size_t kNodeBytes = std::is_empty_v<Payload> ? 16 : std::bit_ceil(16 + sizeof(Payload));
+    struct alignas(kNodeBytes) Node {
         double key;
         std::int32_t next, prev;  ///< prev: kAbsent if the id is not queued
+        [[no_unique_address]] Payload payload;
     };
+    static_assert(sizeof(Node) == kNodeBytes && kNodeBytes <= 64, "a node fills a power-of-two part of a cache line");
     bool queued(std::uint32_t id) const { return nodes_[id].prev != kAbsent; }
     LargeVector<Node> nodes_;  // both in huge pages once large: touched at random
     LargeVector<std::int32_t> head_;    ///< nBuckets_ + 1 lists; the last is the overflow
@@ -76,5 +106,230 @@ private:
     // Self-tuning: over a period of scans, the entries scanned and the empty buckets skipped.
     std::uint64_t periodScans_ = 0, periodScanned_ = 0, periodSkipped_ = 0, checkEvery_ = 1024;
 };
+
+// --- Implementation -------------------------------------------------------------------------------
+namespace event_queue_detail {
+/// Mistuned: per scan, the current bucket's entries read (by the scan, or by ordered inserts into a sorted
+/// current bucket) exceed event_queue_detail::kCrowded on average (a tuned queue reads about 2), or more than event_queue_detail::kSparse empty
+/// buckets are skipped (a tuned queue: about 1).
+constexpr std::uint64_t kCrowded = 4, kSparse = 16;
+/// A new width must differ from the old one by more than this factor to be worth re-spreading the entries.
+constexpr double kWorthwhile = 2;
+}  // namespace event_queue_detail
+
+template <class Payload>
+void EventQueue<Payload>::reset(std::uint32_t size, double start, double width, std::uint32_t buckets) {
+    nodes_.assign(size, Node{INFINITY, kNone, kAbsent, Payload{}});
+    nBuckets_ = buckets < 1 ? 1 : buckets;
+    head_.assign(nBuckets_ + 1, kNone);
+    start_ = start;
+    width_ = width > 0 && std::isfinite(width) ? width : 1.0;
+    invWidth_ = 1.0 / width_;
+    current_ = 0;
+    count_ = 0;
+    cachedTop_ = kNone;
+    currentSorted_ = false;
+    periodScans_ = periodScanned_ = periodSkipped_ = 0;
+    checkEvery_ = std::max<std::uint64_t>(size, 1024);
+}
+
+template <class Payload>
+std::uint32_t EventQueue<Payload>::bucketOf(double time) const {
+    // Monotonic in time (IEEE subtraction and multiplication are), so bucket order never contradicts time order.
+    double position = (time - start_) * invWidth_;
+    if (!(position < double(nBuckets_))) return nBuckets_;  // overflow, also +inf
+    std::uint32_t b = position > 0 ? std::uint32_t(position) : 0;
+    return b < current_ ? current_ : b;
+}
+
+template <class Payload>
+void EventQueue<Payload>::link(std::uint32_t id, std::uint32_t b) {
+    if (b == current_ && currentSorted_) {  // keep the sorted current bucket sorted
+        std::int32_t before = kNone, after = head_[b];
+        while (after != kNone && this->before(std::uint32_t(after), id))
+            before = after, after = nodes_[after].next, ++periodScanned_;  // a scan too, for the tuning
+        nodes_[id].prev = before;
+        nodes_[id].next = after;
+        if (before != kNone) nodes_[before].next = std::int32_t(id);
+        else head_[b] = std::int32_t(id);
+        if (after != kNone) nodes_[after].prev = std::int32_t(id);
+        return;
+    }
+    Node& node = nodes_[id];
+    node.prev = kNone;
+    node.next = head_[b];
+    if (head_[b] != kNone) nodes_[head_[b]].prev = std::int32_t(id);
+    head_[b] = std::int32_t(id);
+}
+
+template <class Payload>
+void EventQueue<Payload>::unlink(std::uint32_t id) {
+    Node& node = nodes_[id];
+    if (node.prev != kNone) nodes_[node.prev].next = node.next;
+    else head_[bucketOf(node.key)] = node.next;
+    if (node.next != kNone) nodes_[node.next].prev = node.prev;
+    node.prev = kAbsent;
+}
+
+template <class Payload>
+void EventQueue<Payload>::move(std::uint32_t id, double time) {
+    if (queued(id)) unlink(id);
+    else ++count_;
+    nodes_[id].key = time;
+    std::uint32_t b = bucketOf(time);
+    link(id, b);
+    if (cachedTop_ == std::int32_t(id)) cachedTop_ = kNone;
+    else if (cachedTop_ != kNone && bucketOf(nodes_[cachedTop_].key) == nBuckets_) {
+        // The cached top sits at +infinity in the overflow: any finite entry may now win, in any bucket.
+        if (b != nBuckets_) cachedTop_ = kNone;
+        else if (before(id, std::uint32_t(cachedTop_))) cachedTop_ = std::int32_t(id);
+    } else if (cachedTop_ != kNone && b == current_ && before(id, std::uint32_t(cachedTop_))) cachedTop_ = std::int32_t(id);
+}
+
+template <class Payload>
+void EventQueue<Payload>::erase(std::uint32_t id) {
+    if (!queued(id)) return;
+    unlink(id);
+    --count_;
+    if (cachedTop_ == std::int32_t(id)) cachedTop_ = kNone;
+}
+
+template <class Payload>
+void EventQueue<Payload>::advanceWindow() {
+    // Everything left is in the overflow list: start a new window at its earliest entry and spread it out.
+    std::int32_t list = head_[nBuckets_];
+    head_[nBuckets_] = kNone;
+    double earliest = INFINITY;
+    for (std::int32_t k = list; k != kNone; k = nodes_[k].next) earliest = std::min(earliest, nodes_[k].key);
+    if (std::isfinite(earliest)) start_ = earliest;
+    current_ = 0;
+    currentSorted_ = false;
+    for (std::int32_t k = list; k != kNone;) {
+        std::int32_t following = nodes_[k].next;
+        link(std::uint32_t(k), bucketOf(nodes_[k].key));
+        k = following;
+    }
+}
+
+template <class Payload>
+std::uint32_t EventQueue<Payload>::top() {
+    if (cachedTop_ != kNone) return std::uint32_t(cachedTop_);
+    if (++periodScans_ >= checkEvery_) retuneIfMistuned();
+    while (head_[current_] == kNone) {
+        if (current_ + 1 < nBuckets_) {
+            ++current_;
+            ++periodSkipped_;
+            currentSorted_ = false;
+            continue;
+        }
+        advanceWindow();
+        if (head_[0] == kNone) {
+            // Only entries at +infinity remain (e.g. velocity-only scenes): cached like any top; update()
+            // drops the cache as soon as a finite entry arrives.
+            std::int32_t best = head_[nBuckets_];
+            for (std::int32_t k = nodes_[best].next; k != kNone; k = nodes_[k].next)
+                if (before(std::uint32_t(k), std::uint32_t(best))) best = k;
+            cachedTop_ = best;
+            return std::uint32_t(best);
+        }
+    }
+    std::int32_t best = head_[current_];
+    if (!currentSorted_) {
+        std::uint32_t length = 1;
+        for (std::int32_t k = nodes_[best].next; k != kNone; k = nodes_[k].next, ++length)
+            if (before(std::uint32_t(k), std::uint32_t(best))) best = k;
+        periodScanned_ += length;
+        if (length > 32) sortCurrent();  // the head is then `best`
+    } else {
+        ++periodScanned_;
+    }
+    cachedTop_ = best;
+    return std::uint32_t(best);
+}
+
+template <class Payload>
+void EventQueue<Payload>::sortCurrent() {
+    scratch_.clear();
+    for (std::int32_t k = head_[current_]; k != kNone; k = nodes_[k].next) scratch_.push_back(k);
+    std::sort(scratch_.begin(), scratch_.end(),
+              [this](std::int32_t a, std::int32_t b) { return before(std::uint32_t(a), std::uint32_t(b)); });
+    std::int32_t previous = kNone;
+    for (std::int32_t k : scratch_) {
+        nodes_[k].prev = previous;
+        if (previous != kNone) nodes_[previous].next = k;
+        previous = k;
+    }
+    nodes_[previous].next = kNone;
+    head_[current_] = scratch_.front();
+    currentSorted_ = true;
+}
+
+template <class Payload>
+void EventQueue<Payload>::retuneIfMistuned() {
+    const bool crowded = periodScanned_ > event_queue_detail::kCrowded * periodScans_, sparse = periodSkipped_ > event_queue_detail::kSparse * periodScans_;
+    periodScans_ = periodScanned_ = periodSkipped_ = 0;
+    if (!crowded && !sparse) return;
+    const double width = widthFromFront();
+    if (crowded ? width * event_queue_detail::kWorthwhile < width_ : width > event_queue_detail::kWorthwhile * width_) return respread(width);
+    // The rule does not help here (events clustered in time, say): look again less and less often.
+    checkEvery_ *= 2;
+}
+
+template <class Payload>
+double EventQueue<Payload>::earliestKey() const {
+    double earliest = INFINITY;
+    for (const Node& node : nodes_)
+        if (node.prev != kAbsent) earliest = std::min(earliest, node.key);
+    return earliest;
+}
+
+template <class Payload>
+double EventQueue<Payload>::widthFromFront() const {
+    // The rule of Scheduler::tuneQueue: a bucket near the front should hold about one entry, and the k-th
+    // earliest of the pending entries lies about k bucket widths ahead (k = 1/16 of them).
+    const double earliest = earliestKey();
+    std::vector<double> ahead;
+    ahead.reserve(count_);
+    for (const Node& node : nodes_)
+        if (node.prev != kAbsent && std::isfinite(node.key)) ahead.push_back(node.key - earliest);
+    if (ahead.empty()) return width_;
+    const std::size_t k = std::max<std::size_t>(1, ahead.size() / 16);
+    std::nth_element(ahead.begin(), ahead.begin() + std::ptrdiff_t(k - 1), ahead.end());
+    const double front = ahead[k - 1];
+    return front > 0 && std::isfinite(front) ? front / double(k) : width_;
+}
+
+template <class Payload>
+void EventQueue<Payload>::respread(double width) {
+    // A new window from the earliest entry on, as advanceWindow() starts one (an update before it, down to
+    // the last popped time, goes to the current bucket).
+    const double earliest = earliestKey();
+    width_ = width;
+    invWidth_ = 1.0 / width_;
+    start_ = std::isfinite(earliest) ? earliest : start_;
+    current_ = 0;
+    currentSorted_ = false;
+    cachedTop_ = kNone;
+    head_.assign(nBuckets_ + 1, kNone);
+    for (std::uint32_t id = 0; id < nodes_.size(); ++id)
+        if (queued(id)) link(id, bucketOf(nodes_[id].key));
+}
+
+template <class Payload>
+void EventQueue<Payload>::shiftAndRespread(double shift, double start, double width, std::uint32_t buckets) {
+    for (Node& node : nodes_) node.key -= shift;
+    nBuckets_ = buckets < 1 ? 1 : buckets;
+    head_.assign(nBuckets_ + 1, kNone);
+    start_ = start;
+    width_ = width > 0 && std::isfinite(width) ? width : 1.0;
+    invWidth_ = 1.0 / width_;
+    current_ = 0;
+    currentSorted_ = false;
+    cachedTop_ = kNone;
+    periodScans_ = periodScanned_ = periodSkipped_ = 0;
+    checkEvery_ = std::max<std::uint64_t>(nodes_.size(), 1024);
+    for (std::uint32_t id = 0; id < nodes_.size(); ++id)
+        if (queued(id)) link(id, bucketOf(nodes_[id].key));
+}
 
 }  // namespace ricochet

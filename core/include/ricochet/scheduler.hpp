@@ -19,6 +19,14 @@ struct StopCondition {
     double time = INFINITY;                 ///< stop at this absolute simulated time
 };
 
+/// What the scheduler queues with each particle's next event time: a PendingEvent without its time, kept in
+/// the queue's node (one cache line for both).
+struct ScheduledEvent {
+    std::uint32_t partner = 0;       ///< as PendingEvent::partner
+    std::uint32_t partnerCount = 0;  ///< as PendingEvent::partnerCount
+    PendingEvent::Kind kind = PendingEvent::None;
+};
+
 struct Progress {
     std::uint64_t collisions = 0, target = 0;
     double simTime = 0, targetTime = INFINITY, wallSeconds = 0;
@@ -56,7 +64,8 @@ public:
 private:
     void predictAll();
     void restoreEvents();
-    void tuneQueue();
+    /// Re-spreads the queue over a window tuned to the pending events, after subtracting `shift` from their times.
+    void tuneQueue(double shift = 0);
     void rebase();
     bool executeParticleEvent(std::uint32_t i);
     void prefetchAhead(std::uint32_t i) const;
@@ -64,8 +73,7 @@ private:
     void updateNextSystemEvent();
 
     System& sys_;
-    EventQueue queue_;
-    LargeVector<PendingEvent> events_;  ///< in huge pages once large: read at random
+    EventQueue<ScheduledEvent> queue_;  ///< every particle's next event, by time
     Candidates candidates_;
     std::vector<Output*> collisionHooks_;
     std::vector<Output*> sampleHooks_;
