@@ -121,7 +121,7 @@ public:
         moveCentre(i, p.r);
         rebuilt_[i] = ++lastRebuild_;
         window_[i] = sliding_ ? currentWindow(now) : 0;
-        forEachNearbyCentre(i, AppendWithinCutoff{*this, i});
+        appendNearbyCentres(i);
         lists_.updatePartners(i);
         return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
     }
@@ -297,6 +297,54 @@ private:
         }
     }
 
+    /// A rebuild's scan: i's list gets every centre within the cutoff, in forEachNearbyCentre's order. Without
+    /// a sliding boundary or AVX-512 it goes in three passes: the 27 cells' blocks are asked for (prefetched),
+    /// then their ids are read, each centre asked for as its id is read, then the distances are compared. In
+    /// one pass the processor discarded the loads it had started for the next centres at each unpredictable
+    /// comparison, and for the next cells at each cell's end.
+    void appendNearbyCentres(std::uint32_t i) {
+        if (sliding_ || simdLevel_ == SimdLevel::Avx512) return forEachNearbyCentre(i, AppendWithinCutoff{*this, i});
+        const std::uint32_t* blocks[27];
+        std::uint8_t images[27];
+        int k[3], cells = 0;
+        grid_.coords(grid_.cellOf(i), k);
+        grid_.forEachRowAround(k, [&](int y, int z, int ny, int nz, bool) {
+            for (int dx = -1; dx <= 1; ++dx, ++cells) {
+                int x = k[0] + dx, nx = 0;
+                CellGrid::wrapIndex(x, nx, grid_.cells(0));
+                blocks[cells] = grid_.block(std::size_t(grid_.index(x, y, z)));
+                images[cells] = ImageCode::pack(nx, ny, nz);
+                __builtin_prefetch(blocks[cells]);
+            }
+        });
+        const Vec3* centres = centre_.data();
+        std::uint32_t ends[27];
+        nearby_.clear();
+        for (int c = 0; c < 27; ++c) {
+            const std::uint32_t* block = blocks[c];
+            for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
+                __builtin_prefetch(centres + block[s]);
+                nearby_.push_back(block[s]);
+            }
+            ends[c] = std::uint32_t(nearby_.size());
+        }
+        const Vec3& ci = centres[i];
+        const Vec3& L = sys_.boundary->length();
+        for (std::uint32_t c = 0, s = 0; c < 27; ++c) {
+            const int nx = ImageCode::nx(images[c]), ny = ImageCode::ny(images[c]), nz = ImageCode::nz(images[c]);
+            for (; s < ends[c]; ++s) {  // as visitCell, term for term
+                const std::uint32_t j = nearby_[s];
+                if (j == i) continue;
+                const Vec3& cj = centres[j];
+                double ex = ci.x() - cj.x(), ey = ci.y() - cj.y(), ez = ci.z() - cj.z();
+                if (nx) ex -= nx * L.x();
+                if (ny) ey -= ny * L.y();
+                if (nz) ez -= nz * L.z();
+                lists_.appendIf((ex * ex + ey * ey) + ez * ez < cutoff2_, i, j, images[c]);
+            }
+        }
+    }
+
     /// Calls visit(j, image, r2) for every other centre that may be within reach of i's, with r2 the squared
     /// distance from i's centre to that image of j's centre (across a sliding boundary: the least over i's
     /// offset window). The difference is taken centre minus centre, then the image is applied, so inside
@@ -445,6 +493,7 @@ private:
     bool built_ = false;
     CellGrid grid_;  ///< of the centres
     PairLists lists_;
+    std::vector<std::uint32_t> nearby_;  ///< scratch of appendNearbyCentres: the ids of the 27 cells
 };
 
 RICOCHET_REGISTER_PLUGIN(Neighbourhood, NeighbourList)

@@ -58,6 +58,12 @@ public:
         onWrite(i, image);
     }
     void append(std::uint32_t i, std::uint32_t j, std::uint8_t image) { append(i, j, image, ignore); }
+    /// append() if `keep`, without a branch on it: the entry is written either way, and counted if kept.
+    void appendIf(bool keep, std::uint32_t i, std::uint32_t j, std::uint8_t image) {
+        if (length_[i] == capacity_) grow();
+        list(i)[length_[i]] = Candidates::pack(j, image);
+        length_[i] += keep;
+    }
 
     /// Empties i's list before it is made anew, keeping the old one for updatePartners().
     void startRebuild(std::uint32_t i) {
