@@ -85,6 +85,7 @@ public:
 
     void prefetch(std::uint32_t i) const override {
         __builtin_prefetch(lists_.list(i));
+        __builtin_prefetch(lists_.list(i) + 16);  // a list's second cache line: lists are ~15 long, rows 32
         __builtin_prefetch(&centre_[i]);
     }
 
