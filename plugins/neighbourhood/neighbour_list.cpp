@@ -230,6 +230,7 @@ private:
                              formatDouble(L.x()) + " holds " + std::to_string(n[0]) + "); use more particles along x");
         grid_.setUp(n, L);
         windowMargin_ = 1e-9 * L.x();
+        cellMargin_ = 1e-9 * std::max({L.x(), L.y(), L.z()});
     }
 
     /// Centres, in order of preference: the saved ones, the ones this list already has (a new scheduler on
@@ -245,6 +246,7 @@ private:
                 centre_[i] = sys_.particles[i].r;
             } else {
                 centre_[i] = loaded_[i].centre;
+                refuseOutsideTheBox(i);
                 rebuilt_[i] = loaded_[i].rebuilt;
                 window_[i] = loaded_[i].window;
                 if (window_[i] < 0 || window_[i] >= grid_.cells(0))
@@ -260,6 +262,8 @@ private:
         std::vector<std::uint32_t> member(sys_.size());
         for (std::uint32_t i = 0; i < sys_.size(); ++i) member[i] = grid_.cellOfPosition(centre_[i]);
         grid_.fill(member);
+        straying_ = false;
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) noteStraying(i);
     }
 
     /// Whether i (rather than j) decides about the pair: the one rebuilt last; the higher id at a tie.
@@ -299,29 +303,52 @@ private:
     }
 
     /// A rebuild's scan: i's list gets every centre within the cutoff, in forEachNearbyCentre's order. Without
-    /// a sliding boundary or AVX-512 it goes in three passes: the 27 cells' blocks are asked for (prefetched),
-    /// then their ids are read, each centre asked for as its id is read, then the distances are compared. In
-    /// one pass the processor discarded the loads it had started for the next centres at each unpredictable
-    /// comparison, and for the next cells at each cell's end.
+    /// a sliding boundary or AVX-512 it goes in three passes: the blocks of the cells within reach are asked
+    /// for (prefetched), then their ids are read, each centre asked for as its id is read, then the distances
+    /// are compared. In one pass the processor discarded the loads it had started for the next centres at
+    /// each unpredictable comparison, and for the next cells at each cell's end.
     void appendNearbyCentres(std::uint32_t i) {
         if (sliding_ || simdLevel_ == SimdLevel::Avx512) return forEachNearbyCentre(i, AppendWithinCutoff{*this, i});
         const std::uint32_t* blocks[27];
         std::uint8_t images[27];
         int k[3], cells = 0;
         grid_.coords(grid_.cellOf(i), k);
-        grid_.forEachRowAround(k, [&](int y, int z, int ny, int nz, bool) {
-            for (int dx = -1; dx <= 1; ++dx, ++cells) {
-                int x = k[0] + dx, nx = 0;
-                CellGrid::wrapIndex(x, nx, grid_.cells(0));
-                blocks[cells] = grid_.block(std::size_t(grid_.index(x, y, z)));
-                images[cells] = ImageCode::pack(nx, ny, nz);
-                __builtin_prefetch(blocks[cells]);
+        // Of the 26 cells around i's, those wholly beyond the cutoff from i's centre are left out (~8 of 26 on
+        // average): their centres could not be listed anyway. gap2[a][s] is the squared distance along axis
+        // a from i's centre to the cell on side s (0: below, 1: above), less the margin every centre may stray
+        // from its cell (see moveCentre); 0 if centres have strayed further (straying_).
+        double gap2[3][2];
+        const Vec3& ci = centre_[i];
+        for (int a = 0; a < 3; ++a) {
+            const double w = grid_.width(a);
+            const double below = std::max(0.0, ci[a] - k[a] * w - 2 * cellMargin_);
+            const double above = std::max(0.0, (k[a] + 1) * w - ci[a] - 2 * cellMargin_);
+            gap2[a][0] = straying_ ? 0.0 : below * below;
+            gap2[a][1] = straying_ ? 0.0 : above * above;
+        }
+        const double reach2 = cutoff2_ * (1 + 1e-9);
+        for (int dz = -1; dz <= 1; ++dz) {  // the order of CellGrid::forEachRowAround, then x
+            int z = k[2] + dz, nz = 0;
+            CellGrid::wrapIndex(z, nz, grid_.cells(2));
+            const double gz = dz ? gap2[2][dz > 0] : 0.0;
+            for (int dy = -1; dy <= 1; ++dy) {
+                int y = k[1] + dy, ny = 0;
+                CellGrid::wrapIndex(y, ny, grid_.cells(1));
+                const double gyz = gz + (dy ? gap2[1][dy > 0] : 0.0);
+                for (int dx = -1; dx <= 1; ++dx) {
+                    if (gyz + (dx ? gap2[0][dx > 0] : 0.0) > reach2) continue;
+                    int x = k[0] + dx, nx = 0;
+                    CellGrid::wrapIndex(x, nx, grid_.cells(0));
+                    blocks[cells] = grid_.block(std::size_t(grid_.index(x, y, z)));
+                    images[cells] = ImageCode::pack(nx, ny, nz);
+                    __builtin_prefetch(blocks[cells++]);
+                }
             }
-        });
+        }
         const Vec3* centres = centre_.data();
         std::uint32_t ends[27];
         nearby_.clear();
-        for (int c = 0; c < 27; ++c) {
+        for (int c = 0; c < cells; ++c) {
             const std::uint32_t* block = blocks[c];
             for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
                 __builtin_prefetch(centres + block[s]);
@@ -329,9 +356,8 @@ private:
             }
             ends[c] = std::uint32_t(nearby_.size());
         }
-        const Vec3& ci = centres[i];
         const Vec3& L = sys_.boundary->length();
-        for (std::uint32_t c = 0, s = 0; c < 27; ++c) {
+        for (std::uint32_t c = 0, s = 0; c < std::uint32_t(cells); ++c) {
             const int nx = ImageCode::nx(images[c]), ny = ImageCode::ny(images[c]), nz = ImageCode::nz(images[c]);
             for (; s < ends[c]; ++s) {  // as visitCell, term for term
                 const std::uint32_t j = nearby_[s];
@@ -470,6 +496,27 @@ private:
         centre_[i] = r;
         faceAxes_[i] = facesWithinReach(r);
         grid_.move(i, grid_.cellOfPosition(r));
+        noteStraying(i);
+    }
+    /// Saved centres are positions of particles inside the box (wrapped): one outside it is an edit gone wrong.
+    void refuseOutsideTheBox(std::uint32_t i) const {
+        const Vec3& L = sys_.boundary->length();
+        for (int a = 0; a < 3; ++a)
+            if (!(centre_[i][a] >= -cellMargin_ && centre_[i][a] <= L[a] + cellMargin_))
+                throw InputError("NeighbourList: <Centres> row " + std::to_string(i + 1) + ": the centre's " +
+                                 std::string(1, "xyz"[a]) + " = " + formatDouble(centre_[i][a]) + " lies outside the box [0, " +
+                                 formatDouble(L[a]) + "]");
+    }
+    /// A centre may lie outside its cell by rounding (cellOfPosition clamps and floors); leaving out cells
+    /// beyond the cutoff (appendNearbyCentres) is exact only while every centre is within cellMargin_ of its
+    /// cell. One that is not (an edited state, say) turns that off for good: slower, never wrong.
+    void noteStraying(std::uint32_t i) {
+        int k[3];
+        grid_.coords(grid_.cellOf(i), k);
+        for (int a = 0; a < 3; ++a) {
+            const double w = grid_.width(a), x = centre_[i][a];
+            if (!(x >= k[a] * w - cellMargin_ && x <= (k[a] + 1) * w + cellMargin_)) straying_ = true;
+        }
     }
 
     System& sys_;
@@ -481,7 +528,8 @@ private:
     /// What the rebuild scans use: the parameter, the processor and RICOCHET_SIMD. There is no AVX2 scan: 4 at a
     /// time (gathered or loaded one by one) measured no faster than the scalar loop, which waits for the centres.
     SimdLevel simdLevel_;
-    double cutoff2_ = 0, exitRadius2_ = 0, windowMargin_ = 0;
+    double cutoff2_ = 0, exitRadius2_ = 0, windowMargin_ = 0, cellMargin_ = 0;
+    bool straying_ = false;  ///< a centre lies farther than cellMargin_ outside its cell (see noteStraying)
     bool sliding_ = false;
     // Per particle (saved): the centre of its bounding sphere, the sequence number of its last rebuild, and
     // its offset window.

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Writes the bad-input corpus: small broken state files made from two good ones (valid.xml, a new state;
-valid_running.xml, a state written after a run, with <Events> and <Cells>), and cases.tsv, which says for each
+"""Writes the bad-input corpus: small broken state files made from three good ones (valid.xml, a new state;
+valid_running.xml, a state written after a run, with <Events> and <Cells>; valid_lists.xml, a NeighbourList
+state after a run, with <Centres>), and cases.tsv, which says for each
 file what the one-line error must name. Deterministic (gzip without time stamp), so the committed files are
 exactly what this script writes:
 
@@ -52,6 +53,7 @@ def particle_row(text: str, i: int, column: int, value: str) -> str:
 def cases():
     V = open(os.path.join(HERE, "valid.xml")).read()
     W = open(os.path.join(HERE, "valid_running.xml")).read()
+    N = open(os.path.join(HERE, "valid_lists.xml")).read()
     # (file name, bytes, [substrings the error must contain besides the file name]). A last "@run,check" says
     # the state is well formed but cannot run: `info` describes it and `edit` may repair it.
     c = []
@@ -133,6 +135,8 @@ def cases():
     add("events_missing_row.xml", re.sub(r"\n15 [^\n]*\n</Events>", "\n</Events>", W), "15 event rows")
     add("cells_outside_grid.xml", re.sub(r"<Cells>\n8 ", "<Cells>\n99999 ", W), "cell 99999", "particle 0", "@run,check")
     add("cells_count.xml", re.sub(r"<Cells>\n8 ", "<Cells>\n", W), "<Cells>", "16 cell indices")
+    add("centre_outside_box.xml", re.sub(r"<Centres>\n[0-9.e+-]+ ", "<Centres>\n-0.75 ", N, count=1),
+        "<Centres> row 1", "x = -0.75", "outside the box", "@run,check")
     return c
 
 
