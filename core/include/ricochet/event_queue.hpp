@@ -68,6 +68,8 @@ private:
     static constexpr std::int32_t kNone = -1;
     static constexpr std::int32_t kAbsent = -2;  ///< the prev of an id not in the queue
     void move(std::uint32_t id, double time);
+    /// An empty window of `buckets` buckets of `width` from `start` (the nodes are left as they are).
+    void startWindow(double start, double width, std::uint32_t buckets);
     std::uint32_t bucketOf(double time) const;
     void link(std::uint32_t id, std::uint32_t bucket);
     void unlink(std::uint32_t id);
@@ -120,17 +122,22 @@ constexpr double kWorthwhile = 2;
 template <class Payload>
 void EventQueue<Payload>::reset(std::uint32_t size, double start, double width, std::uint32_t buckets) {
     nodes_.assign(size, Node{INFINITY, kNone, kAbsent, Payload{}});
+    count_ = 0;
+    startWindow(start, width, buckets);
+}
+
+template <class Payload>
+void EventQueue<Payload>::startWindow(double start, double width, std::uint32_t buckets) {
     nBuckets_ = buckets < 1 ? 1 : buckets;
     head_.assign(nBuckets_ + 1, kNone);
     start_ = start;
     width_ = width > 0 && std::isfinite(width) ? width : 1.0;
     invWidth_ = 1.0 / width_;
     current_ = 0;
-    count_ = 0;
     cachedTop_ = kNone;
     currentSorted_ = false;
     periodScans_ = periodScanned_ = periodSkipped_ = 0;
-    checkEvery_ = std::max<std::uint64_t>(size, 1024);
+    checkEvery_ = std::max<std::uint64_t>(nodes_.size(), 1024);
 }
 
 template <class Payload>
@@ -318,16 +325,7 @@ void EventQueue<Payload>::respread(double width) {
 template <class Payload>
 void EventQueue<Payload>::shiftAndRespread(double shift, double start, double width, std::uint32_t buckets) {
     for (Node& node : nodes_) node.key -= shift;
-    nBuckets_ = buckets < 1 ? 1 : buckets;
-    head_.assign(nBuckets_ + 1, kNone);
-    start_ = start;
-    width_ = width > 0 && std::isfinite(width) ? width : 1.0;
-    invWidth_ = 1.0 / width_;
-    current_ = 0;
-    currentSorted_ = false;
-    cachedTop_ = kNone;
-    periodScans_ = periodScanned_ = periodSkipped_ = 0;
-    checkEvery_ = std::max<std::uint64_t>(nodes_.size(), 1024);
+    startWindow(start, width, buckets);
     for (std::uint32_t id = 0; id < nodes_.size(); ++id)
         if (queued(id)) link(id, bucketOf(nodes_[id].key));
 }
