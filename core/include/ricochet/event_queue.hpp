@@ -203,19 +203,10 @@ void EventQueue<Payload>::erase(std::uint32_t id) {
 
 template <class Payload>
 void EventQueue<Payload>::advanceWindow() {
-    // Everything left is in the overflow list: start a new window at its earliest entry and spread it out.
-    std::int32_t list = head_[nBuckets_];
-    head_[nBuckets_] = kNone;
-    double earliest = INFINITY;
-    for (std::int32_t k = list; k != kNone; k = nodes_[k].next) earliest = std::min(earliest, nodes_[k].key);
-    if (std::isfinite(earliest)) start_ = earliest;
-    current_ = 0;
-    currentSorted_ = false;
-    for (std::int32_t k = list; k != kNone;) {
-        std::int32_t following = nodes_[k].next;
-        link(std::uint32_t(k), bucketOf(nodes_[k].key));
-        k = following;
-    }
+    // Everything left is in the overflow list (every bucket of the window is empty): start a new window at its
+    // earliest entry and spread it out. The nodes are read in id order, not along the list: each step along
+    // a list of all N entries waits for the one before (3 % of the run time at N = 32 000).
+    respread(width_);
 }
 
 template <class Payload>
@@ -308,8 +299,8 @@ double EventQueue<Payload>::widthFromFront() const {
 
 template <class Payload>
 void EventQueue<Payload>::respread(double width) {
-    // A new window from the earliest entry on, as advanceWindow() starts one (an update before it, down to
-    // the last popped time, goes to the current bucket).
+    // A new window from the earliest entry on (an update before it, down to the last popped time, goes to the
+    // current bucket).
     const double earliest = earliestKey();
     width_ = width;
     invWidth_ = 1.0 / width_;
