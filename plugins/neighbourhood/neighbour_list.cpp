@@ -359,15 +359,10 @@ private:
         const Vec3& L = sys_.boundary->length();
         for (std::uint32_t c = 0, s = 0; c < std::uint32_t(cells); ++c) {
             const int nx = ImageCode::nx(images[c]), ny = ImageCode::ny(images[c]), nz = ImageCode::nz(images[c]);
-            for (; s < ends[c]; ++s) {  // as visitCell, term for term
+            for (; s < ends[c]; ++s) {
                 const std::uint32_t j = nearby_[s];
                 if (j == i) continue;
-                const Vec3& cj = centres[j];
-                double ex = ci.x() - cj.x(), ey = ci.y() - cj.y(), ez = ci.z() - cj.z();
-                if (nx) ex -= nx * L.x();
-                if (ny) ey -= ny * L.y();
-                if (nz) ez -= nz * L.z();
-                lists_.appendIf((ex * ex + ey * ey) + ez * ez < cutoff2_, i, j, images[c]);
+                lists_.appendIf(squaredNorm(separation(ci, centres[j], nx, ny, nz, L)) < cutoff2_, i, j, images[c]);
             }
         }
     }
@@ -412,6 +407,17 @@ private:
         }
     };
 
+    /// Centre ci less the image (nx, ny, nz) of centre cj, component by component. Every scan computes its
+    /// distances with this and squaredNorm, so all make the same lists to the last bit.
+    static Vec3 separation(const Vec3& ci, const Vec3& cj, int nx, int ny, int nz, const Vec3& L) {
+        double ex = ci.x() - cj.x(), ey = ci.y() - cj.y(), ez = ci.z() - cj.z();
+        if (nx) ex -= nx * L.x();
+        if (ny) ey -= ny * L.y();
+        if (nz) ez -= nz * L.z();
+        return Vec3(ex, ey, ez);
+    }
+    static double squaredNorm(const Vec3& e) { return (e.x() * e.x() + e.y() * e.y()) + e.z() * e.z(); }
+
     template <class Visit>
     void visitCell(std::uint32_t i, int cell, int nx, int ny, int nz, Visit& visit) const {
 #ifdef RICOCHET_AVX512
@@ -425,13 +431,9 @@ private:
         for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
             const std::uint32_t j = block[s];
             if (j == i) continue;
-            const Vec3& cj = centre_[j];
-            double ex = ci.x() - cj.x(), ey = ci.y() - cj.y(), ez = ci.z() - cj.z();
-            if (nx) ex -= nx * L.x();
-            if (ny) ey -= ny * L.y();
-            if (nz) ez -= nz * L.z();
-            if (sliding_ && ny) ex = nearestOverWindow(i, ex, ny);
-            visit(j, image, (ex * ex + ey * ey) + ez * ez);
+            Vec3 e = separation(ci, centre_[j], nx, ny, nz, L);
+            if (sliding_ && ny) e.x() = nearestOverWindow(i, e.x(), ny);
+            visit(j, image, squaredNorm(e));
         }
     }
 
