@@ -313,10 +313,10 @@ private:
         std::uint8_t images[27];
         int k[3], cells = 0;
         grid_.coords(grid_.cellOf(i), k);
-        // Of the 26 cells around i's, those wholly beyond the cutoff from i's centre are left out (~8 of 26 on
+        // Of the 26 cells around i's, those wholly beyond the cutoff from i's centre are left out (~7 of 26 on
         // average): their centres could not be listed anyway. gap2[a][s] is the squared distance along axis
         // a from i's centre to the cell on side s (0: below, 1: above), less the margin every centre may stray
-        // from its cell (see moveCentre); 0 if centres have strayed further (straying_).
+        // from its cell (see noteStraying); 0 if centres have strayed further (straying_).
         double gap2[3][2];
         const Vec3& ci = centre_[i];
         for (int a = 0; a < 3; ++a) {
