@@ -109,17 +109,26 @@ void Scheduler::predict(std::uint32_t i) {
         queue_.update(i, INFINITY, ScheduledEvent{});
 }
 
-void Scheduler::prefetchAhead(std::uint32_t i) const {
-    // Most of an event's time is waiting for memory. The partner's list is read only after this particle's
-    // collision and prediction, too late for the processor to have asked for it; the particle whose event
-    // likely comes next is read only after this whole event.
+void Scheduler::prefetchAhead(std::uint32_t i) {
+    // Most of an event's time is waiting for memory: for its particles' candidates' records above all, which
+    // can be asked for only once the lists are in the cache, which can be asked for only once the queue's node
+    // (which names the partner) is. So the events in the queue's next few buckets are fetched in steps, each a
+    // bucket or two nearer than the one before: their queue nodes; their particles' records and lists; the
+    // partners' records and lists and the candidates' records. +11 % at N = 32 000 and +9 % at 10^6 with
+    // NeighbourList, +42 % with CellList stencils at 32 000 (doc/performance.md, session 8).
+    queue_.prefetchAhead(nodesAhead_, kNodeBuckets);
+    queue_.visitAhead(farAhead_, kFarBuckets, 8, [&](std::uint32_t k, const ScheduledEvent&) {
+        __builtin_prefetch(&sys_.particles[k]);
+        sys_.neighbourhood->prefetch(k);
+    });
+    queue_.visitAhead(nearAhead_, kNearBuckets, 8, [&](std::uint32_t k, const ScheduledEvent& e) {
+        sys_.neighbourhood->prefetchCandidates(k);
+        if (e.kind != PendingEvent::Pair) return;
+        __builtin_prefetch(&sys_.particles[e.partner]);
+        sys_.neighbourhood->prefetch(e.partner);
+    });
     const ScheduledEvent& e = queue_.payload(i);
-    if (e.kind == PendingEvent::Pair) sys_.neighbourhood->prefetch(e.partner);
-    const std::int32_t next = queue_.guessNext();
-    if (next < 0) return;
-    __builtin_prefetch(&sys_.particles[std::uint32_t(next)]);
-    queue_.prefetch(std::uint32_t(next));
-    sys_.neighbourhood->prefetch(std::uint32_t(next));
+    if (e.kind == PendingEvent::Pair) sys_.neighbourhood->prefetchCandidates(e.partner);
 }
 
 bool Scheduler::executeParticleEvent(std::uint32_t i) {

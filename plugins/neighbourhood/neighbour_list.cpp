@@ -89,6 +89,13 @@ public:
         __builtin_prefetch(&centre_[i]);
     }
 
+    void prefetchCandidates(std::uint32_t i) const override {
+        const std::uint32_t n = lists_.length(i);
+        const std::uint32_t* entries = lists_.list(i);
+        const Particle* particles = sys_.particles.data();
+        for (std::uint32_t k = 0; k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(entries[k]));
+    }
+
     double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {
         const Particle& p = sys_.particles[i];
         double best = exitTime(p, centre_[i]);

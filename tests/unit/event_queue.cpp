@@ -5,6 +5,7 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -324,32 +325,48 @@ BOOST_AUTO_TEST_CASE(degenerate_tunings_are_sanitised) {
     }
 }
 
-BOOST_AUTO_TEST_CASE(the_guess_at_the_next_id_is_another_queued_id_and_mostly_right) {
-    // guessNext() only steers prefetches, but what it names must be a queued id other than the top; on a queue
-    // tuned to about one entry per bucket it should mostly be the next one popped.
+BOOST_AUTO_TEST_CASE(a_look_ahead_visits_the_next_entries_once_each_and_follows_new_windows) {
+    // visitAhead() only steers prefetches, but what it names must be queued, each entry once while it stays
+    // in its bucket, at most `budget` per call; on a queue tuned to about one entry per bucket it should name
+    // nearly every entry before it is popped, also once the window has moved on.
     const std::uint32_t n = 1000;
-    EventQueue<> q;
+    EventQueue<int> q;
     q.reset(n, 0.0, 1.0, 2 * n);
-    BOOST_TEST(q.empty());
     std::mt19937_64 rng(3);
     std::uniform_real_distribution<double> uniform(0, n);
+    for (std::uint32_t id = 0; id < n; ++id) q.update(id, uniform(rng), int(id) + 7);
+    EventQueue<int>::LookAhead cursor;
+    std::vector<int> visits(n, 0);
     std::vector<bool> queued(n, true);
-    for (std::uint32_t id = 0; id < n; ++id) q.update(id, uniform(rng));
-    std::uint32_t pops = 0, right = 0;
-    while (!q.empty()) {
-        const std::uint32_t top = q.top();
-        const std::int32_t guess = q.guessNext();
-        q.erase(top);
-        queued[top] = false;
-        ++pops;
-        if (guess < 0) continue;
-        BOOST_REQUIRE_NE(std::uint32_t(guess), top);
-        BOOST_REQUIRE(queued[std::uint32_t(guess)]);
-        if (!q.empty() && q.top() == std::uint32_t(guess)) ++right;
-    }
+    std::uint32_t pops = 0, foreseen = 0;
+    const auto popAll = [&] {
+        while (!q.empty()) {
+            const std::uint32_t top = q.top();
+            if (visits[top] > 0) ++foreseen;
+            std::uint32_t visited = 0;
+            q.visitAhead(cursor, 2, 8, [&](std::uint32_t id, const int& payload) {
+                BOOST_REQUIRE(queued[id]);
+                BOOST_REQUIRE_EQUAL(payload, int(id) + 7);
+                ++visits[id];
+                ++visited;
+            });
+            BOOST_REQUIRE_LE(visited, 8u);
+            q.erase(top);
+            queued[top] = false;
+            ++pops;
+        }
+    };
+    popAll();
     BOOST_TEST(pops == n);
-    BOOST_TEST_MESSAGE(right << " of " << pops << " guesses right");
-    BOOST_TEST(right > pops * 6 / 10);
+    BOOST_TEST(*std::max_element(visits.begin(), visits.end()) == 1);
+    // The second round lies far beyond the first window: the queue starts new windows for it.
+    std::fill(visits.begin(), visits.end(), 0);
+    std::fill(queued.begin(), queued.end(), true);
+    for (std::uint32_t id = 0; id < n; ++id) q.update(id, 1e5 + uniform(rng), int(id) + 7);
+    popAll();
+    BOOST_TEST(pops == 2 * n);
+    BOOST_TEST_MESSAGE(foreseen << " of " << pops << " pops were looked ahead at");
+    BOOST_TEST(foreseen > pops * 9 / 10);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -45,21 +45,39 @@ public:
         for (const Node& node : nodes_)
             if (node.prev != kAbsent) visit(node.key);
     }
-    /// Asks the memory system for id's node (it is about to be read).
-    void prefetch(std::uint32_t id) const { __builtin_prefetch(&nodes_[id]); }
     void erase(std::uint32_t id);
     bool empty() const { return count_ == 0; }
     std::uint32_t size() const { return count_; }
     /// Id with the earliest (time, id); the queue must not be empty.
     std::uint32_t top();
     double time(std::uint32_t id) const { return nodes_[id].key; }
-    /// After top(): a guess at the id whose event comes next (another of the current bucket, else the first of
-    /// the next few buckets), or -1. A hint for prefetching: often right, never needed to be.
-    std::int32_t guessNext() const {
-        std::int32_t k = head_[current_];
-        if (k == cachedTop_) k = nodes_[k].next;
-        for (std::uint32_t b = current_ + 1; k == kNone && b < nBuckets_ && b <= current_ + 4; ++b) k = head_[b];
-        return k;
+    /// Where a look-ahead has got to: the first bucket of the window it has not visited yet, and the last one
+    /// it found entries in.
+    struct LookAhead {
+        std::uint64_t window = UINT64_MAX;
+        std::uint32_t next = 0, lastFilled = 0;
+    };
+    /// Visits (id, payload) of the entries that `cursor` has not visited yet in the buckets up to `distance`
+    /// after the current one, and on to the first bucket after the current one that holds any (empty buckets
+    /// are common: a tuned bucket holds one entry on average), at most `budget` entries: the events a few
+    /// events from now, for prefetching. Entries that arrive in a bucket after it was visited are not visited.
+    template <class Visit>
+    void visitAhead(LookAhead& cursor, std::uint32_t distance, std::uint32_t budget, Visit&& visit) const {
+        if (cursor.window != windows_ || cursor.next < current_) cursor = {windows_, current_, current_};
+        const std::uint32_t last = std::min(current_ + distance, nBuckets_ - 1), farthest = std::min(current_ + 8 * distance, nBuckets_ - 1);
+        for (; (cursor.next <= last || (cursor.lastFilled <= current_ && cursor.next <= farthest)) && budget; ++cursor.next) {
+            if (head_[cursor.next] != kNone) cursor.lastFilled = cursor.next;
+            for (std::int32_t k = head_[cursor.next]; k != kNone && budget; k = nodes_[k].next, --budget)
+                visit(std::uint32_t(k), nodes_[k].payload);
+        }
+    }
+    /// Prefetches the first node of each bucket up to `distance` after the current one that `cursor` has not
+    /// reached yet (so that a visitAhead of those buckets later finds them in the cache).
+    void prefetchAhead(LookAhead& cursor, std::uint32_t distance) const {
+        if (cursor.window != windows_ || cursor.next < current_) cursor = {windows_, current_};
+        const std::uint32_t last = std::min(current_ + distance, nBuckets_ - 1);
+        for (; cursor.next <= last; ++cursor.next)
+            if (head_[cursor.next] != kNone) __builtin_prefetch(&nodes_[head_[cursor.next]]);
     }
     double width() const { return width_; }
     std::uint32_t buckets() const { return nBuckets_; }
@@ -101,6 +119,7 @@ private:
     double start_ = 0, width_ = 1, invWidth_ = 1;
     std::uint32_t nBuckets_ = 1, current_ = 0, count_ = 0;
     std::int32_t cachedTop_ = kNone;
+    std::uint64_t windows_ = 0;  ///< windows started so far (a look-ahead's bucket index is of one window)
     /// The current bucket's list is in (time, id) order. Set when a long list was scanned (many events at the
     /// same time, e.g. a fresh start: otherwise popping m of them costs m^2/2), kept by ordered inserts.
     bool currentSorted_ = false;
@@ -134,6 +153,7 @@ void EventQueue<Payload>::startWindow(double start, double width, std::uint32_t 
     width_ = width > 0 && std::isfinite(width) ? width : 1.0;
     invWidth_ = 1.0 / width_;
     current_ = 0;
+    ++windows_;
     cachedTop_ = kNone;
     currentSorted_ = false;
     periodScans_ = periodScanned_ = periodSkipped_ = 0;
@@ -306,6 +326,7 @@ void EventQueue<Payload>::respread(double width) {
     invWidth_ = 1.0 / width_;
     start_ = std::isfinite(earliest) ? earliest : start_;
     current_ = 0;
+    ++windows_;
     currentSorted_ = false;
     cachedTop_ = kNone;
     head_.assign(nBuckets_ + 1, kNone);

@@ -224,6 +224,9 @@ public:
     /// A hint that particle i's event comes soon: what gather and nextEvent will read of it may be fetched
     /// into the cache now (prefetches only: no effect on any result).
     virtual void prefetch(std::uint32_t /*i*/) const {}
+    /// The second step of the same hint, an event or two later: what prefetch(i) fetched (i's candidates) may
+    /// now be read, and the candidates' records fetched.
+    virtual void prefetchCandidates(std::uint32_t /*i*/) const {}
 };
 
 // ---------------------------------------------------------------------------------------------------------

@@ -68,12 +68,17 @@ private:
     void tuneQueue(double shift = 0);
     void rebase();
     bool executeParticleEvent(std::uint32_t i);
-    void prefetchAhead(std::uint32_t i) const;
+    void prefetchAhead(std::uint32_t i);
     void executeSystemEvent(std::size_t k);
     void updateNextSystemEvent();
 
     System& sys_;
     EventQueue<ScheduledEvent> queue_;  ///< every particle's next event, by time
+    /// The three steps of prefetching the events a few events ahead (prefetchAhead), and how many of the
+    /// queue's buckets ahead each looks (a bucket near the front holds about one entry). Measured at
+    /// N = 32 000: 4,3,1 and 8,6,3 are 10 % and 5 % slower than these; 12,8,4 the same.
+    EventQueue<ScheduledEvent>::LookAhead nodesAhead_, farAhead_, nearAhead_;
+    static constexpr std::uint32_t kNodeBuckets = 6, kFarBuckets = 4, kNearBuckets = 2;
     Candidates candidates_;
     std::vector<Output*> collisionHooks_;
     std::vector<Output*> sampleHooks_;
