@@ -87,6 +87,7 @@ public:
         __builtin_prefetch(lists_.list(i));
         __builtin_prefetch(lists_.list(i) + 16);  // a list's second cache line: lists are ~15 long, rows 32
         __builtin_prefetch(&centre_[i]);
+        __builtin_prefetch(&faceAxes_[i]);  // 1 MB at N = 10^6: waited for, it was half of nextEvent's time
     }
 
     void prefetchCandidates(std::uint32_t i) const override {
