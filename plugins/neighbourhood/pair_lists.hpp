@@ -10,6 +10,7 @@
 #include "ricochet/plugin.hpp"
 #include "../simd_support.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -36,16 +37,18 @@ public:
     static constexpr std::uint32_t kSpare = 8;
     static std::uint32_t capacityFor(std::uint32_t longest) { return (longest + kSpare + 3) & ~3u; }
 
-    /// `particles` empty lists with room for `capacity` entries each.
+    /// `particles` empty lists in rows of `capacity` words each: the list's length, then room for capacity - 1
+    /// entries. The length shares the list's first cache line: at N = 10^6 a separate array of lengths was one
+    /// more miss per list read.
     void reset(std::size_t particles, std::uint32_t capacity) {
-        capacity_ = capacity;
-        length_.assign(particles, 0);
-        entries_.assign(particles * capacity, 0);
+        capacity_ = std::max<std::uint32_t>(capacity, 2);
+        particles_ = particles;
+        rows_.assign(particles * capacity_, 0);
     }
     std::uint32_t capacity() const { return capacity_; }
-    std::uint32_t length(std::uint32_t i) const { return length_[i]; }
-    const std::uint32_t* list(std::uint32_t i) const { return entries_.data() + std::size_t(i) * capacity_; }
-    std::uint32_t* list(std::uint32_t i) { return entries_.data() + std::size_t(i) * capacity_; }
+    std::uint32_t length(std::uint32_t i) const { return row(i)[0]; }
+    const std::uint32_t* list(std::uint32_t i) const { return row(i) + 1; }
+    std::uint32_t* list(std::uint32_t i) { return rows_.data() + std::size_t(i) * capacity_ + 1; }
 
     static std::uint8_t mirrored(std::uint8_t image) {
         return ImageCode::pack(-ImageCode::nx(image), -ImageCode::ny(image), -ImageCode::nz(image));
@@ -53,22 +56,22 @@ public:
 
     template <class OnWrite>
     void append(std::uint32_t i, std::uint32_t j, std::uint8_t image, OnWrite&& onWrite) {
-        if (length_[i] == capacity_) grow();
-        list(i)[length_[i]++] = Candidates::pack(j, image);
+        if (full(i)) grow();
+        list(i)[lengthOf(i)++] = Candidates::pack(j, image);
         onWrite(i, image);
     }
     void append(std::uint32_t i, std::uint32_t j, std::uint8_t image) { append(i, j, image, ignore); }
     /// append() if `keep`, without a branch on it: the entry is written either way, and counted if kept.
     void appendIf(bool keep, std::uint32_t i, std::uint32_t j, std::uint8_t image) {
-        if (length_[i] == capacity_) grow();
-        list(i)[length_[i]] = Candidates::pack(j, image);
-        length_[i] += keep;
+        if (full(i)) grow();
+        list(i)[lengthOf(i)] = Candidates::pack(j, image);
+        lengthOf(i) += keep;
     }
 
     /// Empties i's list before it is made anew, keeping the old one for updatePartners().
     void startRebuild(std::uint32_t i) {
-        previous_.assign(list(i), list(i) + length_[i]);
-        length_[i] = 0;
+        previous_.assign(list(i), list(i) + length(i));
+        lengthOf(i) = 0;
     }
 
     /// After i's list was made anew (since startRebuild(i)), brings its partners' lists in line: most partners
@@ -76,7 +79,7 @@ public:
     /// changed, are touched. Entry order within a list is irrelevant (a prediction is a minimum).
     template <class OnWrite>
     void updatePartners(std::uint32_t i, OnWrite&& onWrite) {
-        const std::uint32_t n = length_[i];
+        const std::uint32_t n = length(i);
         matched_.assign(n, 0);
         for (std::uint32_t old : previous_) {
             const std::uint32_t j = Candidates::idOf(old);
@@ -100,7 +103,7 @@ public:
 
     /// Drops j from owner's list (if there), and gives j another image in it.
     void remove(std::uint32_t owner, std::uint32_t j) {
-        if (std::uint32_t* e = find(owner, j)) *e = list(owner)[--length_[owner]];
+        if (std::uint32_t* e = find(owner, j)) *e = list(owner)[--lengthOf(owner)];
     }
     void replace(std::uint32_t owner, std::uint32_t j, std::uint8_t image) { replace(owner, j, image, ignore); }
 
@@ -110,9 +113,9 @@ private:
     std::uint32_t* find(std::uint32_t owner, std::uint32_t j) {
         std::uint32_t* row = list(owner);
 #ifdef RICOCHET_AVX512
-        if (processorHasAvx512()) return findAvx512(row, length_[owner], j);
+        if (processorHasAvx512()) return findAvx512(row, length(owner), j);
 #endif
-        for (std::uint32_t s = 0; s < length_[owner]; ++s)
+        for (std::uint32_t s = 0, n = length(owner); s < n; ++s)
             if (Candidates::idOf(row[s]) == j) return row + s;
         return nullptr;
     }
@@ -141,14 +144,19 @@ private:
     void grow() {
         const std::uint32_t old = capacity_;
         capacity_ += kSpare;
-        LargeVector<std::uint32_t> entries(length_.size() * capacity_);
-        for (std::size_t i = 0; i < length_.size(); ++i)
-            std::memcpy(&entries[i * capacity_], &entries_[i * old], length_[i] * sizeof(std::uint32_t));
-        entries_.swap(entries);
+        LargeVector<std::uint32_t> rows(particles_ * capacity_);
+        for (std::size_t i = 0; i < particles_; ++i)
+            std::memcpy(&rows[i * capacity_], &rows_[i * old], (1 + rows_[i * old]) * sizeof(std::uint32_t));
+        rows_.swap(rows);
     }
 
+    const std::uint32_t* row(std::uint32_t i) const { return rows_.data() + std::size_t(i) * capacity_; }
+    std::uint32_t& lengthOf(std::uint32_t i) { return rows_[std::size_t(i) * capacity_]; }
+    bool full(std::uint32_t i) const { return length(i) + 1 == capacity_; }
+
     std::uint32_t capacity_ = 0;
-    LargeVector<std::uint32_t> length_, entries_;  ///< in huge pages once large: read at random
+    std::size_t particles_ = 0;
+    LargeVector<std::uint32_t> rows_;  ///< in huge pages once large: read at random
     std::vector<std::uint32_t> previous_;  ///< the list before a rebuild
     std::vector<std::uint8_t> matched_;    ///< scratch of updatePartners()
 };
