@@ -43,6 +43,9 @@ public:
     void reset(std::size_t particles, std::uint32_t capacity) {
         capacity_ = std::max<std::uint32_t>(capacity, 2);
         particles_ = particles;
+        // Room for two growths is reserved: address space only, until a growth writes it (see grow).
+        rows_.clear();
+        rows_.reserve(particles * (capacity_ + 2 * kSpare));
         rows_.assign(particles * capacity_, 0);
     }
     std::uint32_t capacity() const { return capacity_; }
@@ -144,7 +147,18 @@ private:
     void grow() {
         const std::uint32_t old = capacity_;
         capacity_ += kSpare;
-        LargeVector<std::uint32_t> rows(particles_ * capacity_);
+        if (rows_.capacity() >= particles_ * capacity_) {
+            // In place, last row first (each row moves up, never onto a row not yet moved): the memory peaks at
+            // the new rows alone. A copy into a new array peaked at old + new, 373 B/particle at N = 10^6
+            // when the lists of a melting lattice outgrew its rows. Words beyond a list's end are never read.
+            rows_.resize(particles_ * capacity_);
+            for (std::size_t i = particles_; i-- > 0;)
+                std::memmove(&rows_[i * capacity_], &rows_[i * old], (1 + rows_[i * old]) * sizeof(std::uint32_t));
+            return;
+        }
+        LargeVector<std::uint32_t> rows;
+        rows.reserve(particles_ * (capacity_ + 2 * kSpare));
+        rows.resize(particles_ * capacity_);
         for (std::size_t i = 0; i < particles_; ++i)
             std::memcpy(&rows[i * capacity_], &rows_[i * old], (1 + rows_[i * old]) * sizeof(std::uint32_t));
         rows_.swap(rows);
