@@ -119,9 +119,9 @@ void Scheduler::prefetchAhead(std::uint32_t i) {
     // can be asked for only once the lists are in the cache, which can be asked for only once the queue's node
     // (which names the partner) is. So the events in the queue's next few buckets are fetched in steps, each a
     // bucket or two nearer than the one before: their queue nodes; their particles' records and lists; the
-    // partners' records and lists and the candidates' records. +11 % at N = 32 000 and +9 % at 10^6 with
+    // partners' records and lists and the candidates' records. +13 % at N = 32 000 and +8 % at 10^6 with
     // NeighbourList, +42 % with CellList stencils at 32 000 (doc/performance.md, session 8).
-    queue_.prefetchAhead(nodesAhead_, kNodeBuckets);
+    queue_.prefetchNodesAhead(nodesAhead_, kNodeBuckets);
     queue_.visitAhead(farAhead_, kFarBuckets, 8, [&](std::uint32_t k, const ScheduledEvent&) {
         __builtin_prefetch(&sys_.particles[k]);
         sys_.neighbourhood->prefetch(k);

@@ -123,9 +123,7 @@ public:
         if (!stencils_) return;
         // A hint only: a sheared row may be out of date here (gather brings it up to date first).
         const std::uint32_t c = grid_.cellOf(i);
-        const std::uint32_t* row = rows_.row(c);
-        const Particle* particles = sys_.particles.data();
-        for (std::uint32_t k = 0, n = rows_.length(c); k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(row[k]));
+        prefetchRecords(rows_.row(c), rows_.length(c), sys_.particles.data());
     }
 
     double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {

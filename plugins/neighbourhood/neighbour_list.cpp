@@ -79,22 +79,19 @@ public:
         if (sliding_ && inBoundaryRow(i)) return gatherAcrossSliding(i, now, out);
         // The list is handed over as it is; the partners' records are fetched while the rest of the
         // prediction (the particle's own next event) is computed.
-        for (std::uint32_t k = 0; k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(entries[k]));
+        prefetchRecords(entries, n, particles);
         out.view(entries, n);
     }
 
     void prefetch(std::uint32_t i) const override {
         __builtin_prefetch(lists_.list(i));
-        __builtin_prefetch(lists_.list(i) + 16);  // a list's second cache line: lists are ~15 long, rows 32
+        __builtin_prefetch(lists_.list(i) + 16);  // a list's second cache line: ~15 entries, rows not line-aligned
         __builtin_prefetch(&centre_[i]);
         __builtin_prefetch(&faceAxes_[i]);  // 1 MB at N = 10^6: waited for, it was half of nextEvent's time
     }
 
     void prefetchCandidates(std::uint32_t i) const override {
-        const std::uint32_t n = lists_.length(i);
-        const std::uint32_t* entries = lists_.list(i);
-        const Particle* particles = sys_.particles.data();
-        for (std::uint32_t k = 0; k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(entries[k]));
+        prefetchRecords(lists_.list(i), lists_.length(i), sys_.particles.data());
     }
 
     double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {

@@ -31,6 +31,11 @@ inline double sphereExitTime(double dx, double dy, double dz, double vx, double 
     return t + (q <= 0 ? (root - q) / v2 : room / (q + root));
 }
 
+/// Asks for the records of the n partners a list or row of packed entries names (they are about to be read).
+inline void prefetchRecords(const std::uint32_t* entries, std::uint32_t n, const Particle* particles) {
+    for (std::uint32_t k = 0; k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(entries[k]));
+}
+
 class PairLists {
 public:
     /// Room added to every row when one fills up (O(N), rare), and left beyond the longest list by capacityFor.

@@ -102,7 +102,7 @@ public:
         const std::uint32_t* entries = lists_.list(i);
         const Particle* particles = sys_.particles.data();
         // The partners' records are fetched while the rest of the prediction is computed.
-        for (std::uint32_t k = 0; k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(entries[k]));
+        prefetchRecords(entries, n, particles);
         out.view(entries, n);
     }
 
@@ -112,9 +112,7 @@ public:
     }
 
     void prefetchCandidates(std::uint32_t i) const override {
-        const std::uint32_t* entries = lists_.list(i);
-        const Particle* particles = sys_.particles.data();
-        for (std::uint32_t k = 0, n = lists_.length(i); k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(entries[k]));
+        prefetchRecords(lists_.list(i), lists_.length(i), sys_.particles.data());
     }
 
     double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {

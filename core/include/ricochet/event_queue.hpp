@@ -73,7 +73,7 @@ public:
     }
     /// Prefetches the first node of each bucket up to `distance` after the current one that `cursor` has not
     /// reached yet (so that a visitAhead of those buckets later finds them in the cache).
-    void prefetchAhead(LookAhead& cursor, std::uint32_t distance) const {
+    void prefetchNodesAhead(LookAhead& cursor, std::uint32_t distance) const {
         if (cursor.window != windows_ || cursor.next < current_) cursor = {windows_, current_};
         const std::uint32_t last = std::min(current_ + distance, nBuckets_ - 1);
         for (; cursor.next <= last; ++cursor.next)
