@@ -75,8 +75,25 @@ void Scheduler::tuneQueue(double shift) {
 
 void Scheduler::predictAll() {
     queue_.reset(std::uint32_t(sys_.size()), sys_.now, 1.0, 1);
-    for (std::uint32_t i = 0; i < sys_.size(); ++i) predict(i);
+    predictEvery();
     tuneQueue();
+}
+
+void Scheduler::predictEvery() {
+    // In id order the records and lists stream in by themselves; the partners' records, at random, are asked
+    // for a few particles ahead (the neighbourhoods' gather does not: the run's look-ahead has done it there).
+    const std::uint32_t n = std::uint32_t(sys_.size());
+    for (std::uint32_t i = 0; i < n; ++i) {
+        if (i + kPredictAhead < n) sys_.neighbourhood->prefetchCandidates(i + kPredictAhead);
+        predict(i);
+    }
+}
+
+void Scheduler::predictEach(const std::vector<std::uint32_t>& ids) {
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+        if (k + kPredictAhead < ids.size()) sys_.neighbourhood->prefetchCandidates(ids[k + kPredictAhead]);
+        predict(ids[k]);
+    }
 }
 
 void Scheduler::restoreEvents() {
@@ -205,12 +222,12 @@ void Scheduler::executeSystemEvent(std::size_t k) {
     sys_.systemEvents[k]->fire(sys_.now, context);
     if (context.all) {
         for (auto& p : sys_.particles) ++p.count;
-        for (std::uint32_t i = 0; i < sys_.size(); ++i) predict(i);
+        predictEvery();
     } else {
         std::sort(changed_.begin(), changed_.end());
         changed_.erase(std::unique(changed_.begin(), changed_.end()), changed_.end());
         for (std::uint32_t i : changed_) ++sys_.particles[i].count;
-        for (std::uint32_t i : changed_) predict(i);
+        predictEach(changed_);
     }
     updateNextSystemEvent();
 }

@@ -448,14 +448,18 @@ private:
         for (std::uint32_t k = 0; k < n; k += 4) {
             const std::uint32_t lanes = std::min<std::uint32_t>(4, n - k);
             const unsigned live = (1u << lanes) - 1;
-            std::uint32_t j[4];
-            std::uint8_t image[4];
+            alignas(16) std::uint32_t j[4];
+            alignas(16) std::uint8_t image[4];
             bool imaged = false;
-            for (std::uint32_t l = 0; l < 4; ++l) {
-                const std::uint32_t s = k + (l < lanes ? l : 0);
-                j[l] = Packed ? Candidates::idOf(c.packed[s]) : c.ids[s];
-                image[l] = Packed ? Candidates::imageOf(c.packed[s]) : c.images[s];
-                imaged |= image[l] != ImageCode::kPrimary;
+            if constexpr (Packed) {
+                imaged = unpackLanes(c.packed + k, lanes, j, image);
+            } else {
+                for (std::uint32_t l = 0; l < 4; ++l) {
+                    const std::uint32_t s = k + (l < lanes ? l : 0);
+                    j[l] = c.ids[s];
+                    image[l] = c.images[s];
+                    imaged |= image[l] != ImageCode::kPrimary;
+                }
             }
             const double *a = base + 8 * std::size_t(j[0]), *b = base + 8 * std::size_t(j[1]),
                          *e = base + 8 * std::size_t(j[2]), *f = base + 8 * std::size_t(j[3]);
@@ -528,6 +532,25 @@ private:
             }
         }
         return best.partner == UINT32_MAX ? PairEvent{} : best;
+    }
+
+    /// The ids and image codes of up to 4 packed candidates at `entries`, lanes past `lanes` repeating the
+    /// first; true if any is not the primary image. A masked load reads nothing past the list's end. One
+    /// vector step instead of a scalar loop of ~50 instructions per group of 4 (callgrind).
+    static RICOCHET_AVX2_TARGET bool unpackLanes(const std::uint32_t* entries, std::uint32_t lanes, std::uint32_t* j,
+                                                 std::uint8_t* image) {
+        alignas(16) static constexpr std::int32_t tails[5][4] = {
+            {0, 0, 0, 0}, {-1, 0, 0, 0}, {-1, -1, 0, 0}, {-1, -1, -1, 0}, {-1, -1, -1, -1}};
+        const __m128i live = _mm_load_si128(reinterpret_cast<const __m128i*>(tails[lanes]));
+        __m128i raw = _mm_maskload_epi32(reinterpret_cast<const int*>(entries), live);
+        raw = _mm_blendv_epi8(_mm_shuffle_epi32(raw, 0), raw, live);
+        const __m128i codes = _mm_and_si128(raw, _mm_set1_epi32(int(Candidates::kImageMask)));
+        _mm_store_si128(reinterpret_cast<__m128i*>(j), _mm_srli_epi32(raw, Candidates::kImageBits));
+        const __m128i bytes = _mm_shuffle_epi8(codes, _mm_setr_epi8(0, 4, 8, 12, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1));
+        const int four = _mm_cvtsi128_si32(bytes);
+        std::memcpy(image, &four, 4);
+        const __m128i primary = _mm_cmpeq_epi32(codes, _mm_set1_epi32(ImageCode::kPrimary));
+        return _mm_movemask_ps(_mm_castsi128_ps(primary)) != 0xF;
     }
 
     /// Lanes of a 4-bit mask as all-ones doubles, for blends.

@@ -73,14 +73,11 @@ public:
     }
 
     void gather(std::uint32_t i, double now, Candidates& out) const override {
-        const std::uint32_t n = lists_.length(i);
-        const std::uint32_t* entries = lists_.list(i);
-        const Particle* particles = sys_.particles.data();
         if (sliding_ && inBoundaryRow(i)) return gatherAcrossSliding(i, now, out);
-        // The list is handed over as it is; the partners' records are fetched while the rest of the
-        // prediction (the particle's own next event) is computed.
-        prefetchRecords(entries, n, particles);
-        out.view(entries, n);
+        // The list is handed over as it is. Its partners' records were asked for already: by the scheduler's
+        // look-ahead (prefetchCandidates) or, for a list just made, by execute. Asking again here cost 5 % of
+        // the instructions of a collision for lines already on their way.
+        out.view(lists_.list(i), lists_.length(i));
     }
 
     void prefetch(std::uint32_t i) const override {
@@ -129,6 +126,7 @@ public:
         window_[i] = sliding_ ? currentWindow(now) : 0;
         appendNearbyCentres(i);
         lists_.updatePartners(i);
+        prefetchCandidates(i);  // the new partners' records, which the prediction that follows reads
         return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
     }
 
@@ -352,24 +350,33 @@ private:
         }
         const Vec3* centres = centre_.data();
         std::uint32_t ends[27];
-        nearby_.clear();
+        // Scratch for 27 full cells, so the passes below write through plain pointers (a push_back checked the
+        // capacity at every id), and the list is counted in a register and stored once (an append per centre
+        // read and wrote the length in memory, and checked for a full row).
+        const std::size_t room = 27 * std::size_t(grid_.capacity());
+        if (nearby_.size() < room) nearby_.resize(room), kept_.resize(room);
+        std::uint32_t* ids = nearby_.data();
+        std::uint32_t found = 0;
         for (int c = 0; c < cells; ++c) {
             const std::uint32_t* block = blocks[c];
             for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
                 __builtin_prefetch(centres + block[s]);
-                nearby_.push_back(block[s]);
+                ids[found++] = block[s];
             }
-            ends[c] = std::uint32_t(nearby_.size());
+            ends[c] = found;
         }
         const Vec3& L = sys_.boundary->length();
+        std::uint32_t* kept = kept_.data();
+        std::uint32_t listed = 0;
         for (std::uint32_t c = 0, s = 0; c < std::uint32_t(cells); ++c) {
             const int nx = ImageCode::nx(images[c]), ny = ImageCode::ny(images[c]), nz = ImageCode::nz(images[c]);
             for (; s < ends[c]; ++s) {
-                const std::uint32_t j = nearby_[s];
-                if (j == i) continue;
-                lists_.appendIf(squaredNorm(separation(ci, centres[j], nx, ny, nz, L)) < cutoff2_, i, j, images[c]);
+                const std::uint32_t j = ids[s];
+                kept[listed] = Candidates::pack(j, images[c]);  // written either way, counted if within the cutoff
+                listed += (j != i) & (squaredNorm(separation(ci, centres[j], nx, ny, nz, L)) < cutoff2_);
             }
         }
+        lists_.assign(i, kept, listed);
     }
 
     /// Calls visit(j, image, r2) for every other centre that may be within reach of i's, with r2 the squared
@@ -550,6 +557,7 @@ private:
     CellGrid grid_;  ///< of the centres
     PairLists lists_;
     std::vector<std::uint32_t> nearby_;  ///< scratch of appendNearbyCentres: the ids of the 27 cells
+    std::vector<std::uint32_t> kept_;    ///< scratch of appendNearbyCentres: the entries of the new list
 };
 
 RICOCHET_REGISTER_PLUGIN(Neighbourhood, NeighbourList)

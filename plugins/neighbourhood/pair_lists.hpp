@@ -69,11 +69,11 @@ public:
         onWrite(i, image);
     }
     void append(std::uint32_t i, std::uint32_t j, std::uint8_t image) { append(i, j, image, ignore); }
-    /// append() if `keep`, without a branch on it: the entry is written either way, and counted if kept.
-    void appendIf(bool keep, std::uint32_t i, std::uint32_t j, std::uint8_t image) {
-        if (full(i)) grow();
-        list(i)[lengthOf(i)] = Candidates::pack(j, image);
-        lengthOf(i) += keep;
+    /// Makes i's list the n packed `entries` (after startRebuild(i)), growing the rows if they are too short.
+    void assign(std::uint32_t i, const std::uint32_t* entries, std::uint32_t n) {
+        while (n + 1 > capacity_) grow();
+        std::memcpy(list(i), entries, n * sizeof(std::uint32_t));
+        lengthOf(i) = n;
     }
 
     /// Empties i's list before it is made anew, keeping the old one for updatePartners().

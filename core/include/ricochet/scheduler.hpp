@@ -63,6 +63,9 @@ public:
 
 private:
     void predictAll();
+    /// predict() for every particle, or for each of `ids`, the partners' records asked for a few ahead.
+    void predictEvery();
+    void predictEach(const std::vector<std::uint32_t>& ids);
     void restoreEvents();
     /// Re-spreads the queue over a window tuned to the pending events, after subtracting `shift` from their times.
     void tuneQueue(double shift = 0);
@@ -79,6 +82,7 @@ private:
     /// N = 32 000: 4,3,1 and 8,6,3 are 10 % and 5 % slower than these; 12,8,4 the same.
     EventQueue<ScheduledEvent>::LookAhead nodesAhead_, farAhead_, nearAhead_;
     static constexpr std::uint32_t kNodeBuckets = 6, kFarBuckets = 4, kNearBuckets = 2;
+    static constexpr std::uint32_t kPredictAhead = 8;  ///< particles ahead, in predictEvery and predictEach
     Candidates candidates_;
     std::vector<Output*> collisionHooks_;
     std::vector<Output*> sampleHooks_;
