@@ -32,7 +32,10 @@ inline double sphereExitTime(double dx, double dy, double dz, double vx, double 
 }
 
 /// Asks for the records of the n partners a list or row of packed entries names (they are about to be read).
+/// Unrolled by 4: the loop's own counting and branching was a third of its instructions. (A hand-unrolled
+/// form with a `k + 4 <= n` loop was compiled by GCC 12 at -O2 to nothing at all: 30 % slower.)
 inline void prefetchRecords(const std::uint32_t* entries, std::uint32_t n, const Particle* particles) {
+#pragma GCC unroll 4
     for (std::uint32_t k = 0; k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(entries[k]));
 }
 
