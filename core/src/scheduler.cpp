@@ -148,12 +148,15 @@ void Scheduler::prefetchAhead(std::uint32_t i) {
         if (e.kind != PendingEvent::Pair) return;
         __builtin_prefetch(&sys_.particles[e.partner]);
         sys_.neighbourhood->prefetch(e.partner);
+        queue_.prefetchNode(e.partner);
     });
     // The partner's candidates, unless the partner has moved on (a stale event: it will not predict now). Its
     // record was asked for two buckets ago.
     const ScheduledEvent& e = queue_.payload(i);
-    if (e.kind == PendingEvent::Pair && sys_.particles[e.partner].count == e.partnerCount)
+    if (e.kind == PendingEvent::Pair && sys_.particles[e.partner].count == e.partnerCount) {
         sys_.neighbourhood->prefetchCandidates(e.partner);
+        queue_.prefetchUnlink(e.partner);
+    }
 }
 
 bool Scheduler::executeParticleEvent(std::uint32_t i) {

@@ -79,6 +79,17 @@ public:
         for (; cursor.next <= last; ++cursor.next)
             if (head_[cursor.next] != kNone) __builtin_prefetch(&nodes_[head_[cursor.next]]);
     }
+    /// Asks for id's node (ahead of an update of it).
+    void prefetchNode(std::uint32_t id) const { __builtin_prefetch(&nodes_[id]); }
+    /// Asks for what unlinking id will touch: its neighbours in its bucket, or the bucket's head. id's node
+    /// should be in the cache already (prefetchNode).
+    void prefetchUnlink(std::uint32_t id) const {
+        const Node& node = nodes_[id];
+        if (node.prev == kAbsent) return;
+        if (node.prev != kNone) __builtin_prefetch(&nodes_[node.prev]);
+        else __builtin_prefetch(&head_[bucketOf(node.key)]);
+        if (node.next != kNone) __builtin_prefetch(&nodes_[node.next]);
+    }
     double width() const { return width_; }
     std::uint32_t buckets() const { return nBuckets_; }
 
