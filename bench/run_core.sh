@@ -17,8 +17,9 @@ echo "## same, with the Thermo output (as 'ricochet run' has by default)"
 echo "## scaling: N = 10976, 97556, 1000188"
 "$bench" --cells 14 --phi 0.45 --equilibrate 5 --collisions 10 --per-particle --repeat 3 --no-output
 "$bench" --cells 29 --phi 0.45 --equilibrate 2 --collisions 3 --per-particle --repeat 2 --no-output
-# 3 collisions per particle melt the lattice: its lists outgrow the rows sized for the lattice (one growth),
-# so the peak memory is that of a liquid (after 1, the rows had not grown yet: 259 against 292 B/particle).
-"$bench" --cells 63 --phi 0.45 --equilibrate 3 --collisions 1 --per-particle --repeat 1 --no-output
+# 8 collisions per particle melt the lattice and let its lists outgrow the rows sized for the lattice (one
+# growth), so the peak memory is that of a liquid. The rows grow when a list needs one more entry than they
+# hold, which at N = 10^6 happens after 3-8 collisions per particle (after 3: 271 against 292 B/particle).
+"$bench" --cells 63 --phi 0.45 --equilibrate 8 --collisions 1 --per-particle --repeat 1 --no-output
 echo "## what a random cache-line load costs by working-set size (the floor under the cost at large N)"
 "$(dirname "$bench")/memory_latency" --max-mib 256

@@ -56,4 +56,28 @@ BOOST_AUTO_TEST_CASE(every_list_survives_each_growth_of_the_rows) {
     BOOST_TEST(lists.length(n / 2) == std::uint32_t(expected[n / 2].size() - 1));
 }
 
+BOOST_AUTO_TEST_CASE(assign_fills_a_row_to_the_brim_and_grows_the_rows_only_beyond_it) {
+    // A rebuild's scan stores its list at once (assign). A list of capacity - 1 entries fits its row; one
+    // more grows every row, as often as needed, and the other lists come through.
+    const std::uint32_t n = 500;
+    PairLists lists;
+    lists.reset(n, 8);
+    std::vector<std::uint32_t> others;
+    for (std::uint32_t k = 0; k < 5; ++k) others.push_back(Candidates::pack(k + 100, 13));
+    lists.assign(7, others.data(), std::uint32_t(others.size()));
+    std::vector<std::uint32_t> entries;
+    for (std::uint32_t k = 0; k < 7; ++k) entries.push_back(Candidates::pack(k, std::uint8_t(k)));
+    lists.startRebuild(3);
+    lists.assign(3, entries.data(), 7);
+    BOOST_TEST(lists.capacity() == 8u);
+    BOOST_TEST(contents(lists, 3) == entries);
+    for (std::uint32_t k = 7; k < 7 + 2 * PairLists::kSpare + 1; ++k) entries.push_back(Candidates::pack(k, 1));
+    lists.startRebuild(3);
+    lists.assign(3, entries.data(), std::uint32_t(entries.size()));
+    BOOST_TEST(lists.capacity() == 8 + 3 * PairLists::kSpare);
+    BOOST_TEST(contents(lists, 3) == entries);
+    BOOST_TEST(contents(lists, 7) == others);
+    BOOST_TEST(lists.length(0) == 0u);
+}
+
 BOOST_AUTO_TEST_SUITE_END()
