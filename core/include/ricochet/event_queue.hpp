@@ -108,6 +108,7 @@ private:
     double earliestKey() const;
     double widthFromFront() const;
     void respread(double width);
+    void relinkAll();
     bool before(std::uint32_t a, std::uint32_t b) const {
         const double ka = nodes_[a].key, kb = nodes_[b].key;
         return ka < kb || (ka == kb && a < b);
@@ -341,16 +342,32 @@ void EventQueue<Payload>::respread(double width) {
     currentSorted_ = false;
     cachedTop_ = kNone;
     head_.assign(nBuckets_ + 1, kNone);
-    for (std::uint32_t id = 0; id < nodes_.size(); ++id)
-        if (queued(id)) link(id, bucketOf(nodes_[id].key));
+    relinkAll();
+}
+
+template <class Payload>
+void EventQueue<Payload>::relinkAll() {
+    // link() for every queued node, in id order, into empty buckets none of which is sorted, written out: a
+    // re-spread every ~N/4 events visits several nodes per event, and a call to link() for each was 6 % of
+    // a collision's instructions.
+    const std::uint32_t n = std::uint32_t(nodes_.size());
+    for (std::uint32_t id = 0; id < n; ++id) {
+        Node& node = nodes_[id];
+        if (node.prev == kAbsent) continue;
+        const std::uint32_t b = bucketOf(node.key);
+        const std::int32_t head = head_[b];
+        node.prev = kNone;
+        node.next = head;
+        if (head != kNone) nodes_[head].prev = std::int32_t(id);
+        head_[b] = std::int32_t(id);
+    }
 }
 
 template <class Payload>
 void EventQueue<Payload>::shiftAndRespread(double shift, double start, double width, std::uint32_t buckets) {
     for (Node& node : nodes_) node.key -= shift;
     startWindow(start, width, buckets);
-    for (std::uint32_t id = 0; id < nodes_.size(); ++id)
-        if (queued(id)) link(id, bucketOf(nodes_[id].key));
+    relinkAll();
 }
 
 }  // namespace ricochet
