@@ -104,9 +104,11 @@ int main(int argc, char** argv) {
     auto system = makeLatticeState(spec);
     System& sys = *system;
     const double n = double(sys.size());
-    if (collisions < 0) collisions = perParticle ? 20 : 20 * n;
+    // Defaults per particle with or without --per-particle (with it, the defaults were once taken as totals:
+    // 5 collisions of equilibration, a lattice barely touched).
+    if (collisions < 0) collisions = 20.0 * n;
     else if (perParticle) collisions *= n;
-    if (equilibrate < 0) equilibrate = perParticle ? 5 : 5 * n;
+    if (equilibrate < 0) equilibrate = 5.0 * n;
     else if (perParticle) equilibrate *= n;
     if (shuffled) std::shuffle(sys.particles.begin(), sys.particles.end(), sys.rng);
     if (!outputs) sys.outputs.clear();
@@ -137,6 +139,7 @@ int main(int argc, char** argv) {
     double best = 0, bestEvents = 0, bestWall = 0;
     for (int r = 0; r < repeat; ++r) {
         const std::uint64_t c0 = scheduler.runCollisions(), e0 = scheduler.runEvents();
+        const double wall0 = scheduler.wallSeconds();  // the scheduler's wall time accumulates over runs
         stop.collisions = std::uint64_t(collisions);
         const double cpu0 = cpuSeconds();
         scheduler.run(stop);
@@ -147,11 +150,12 @@ int main(int argc, char** argv) {
         const double cpu = cpuSeconds() - cpu0;
         const double done = double(scheduler.runCollisions() - c0);
         const double rate = done / cpu;
-        const double wallRate = done / scheduler.wallSeconds();
+        const double wall = scheduler.wallSeconds() - wall0;
+        const double wallRate = done / wall;
         const double events = double(scheduler.runEvents() - e0) / done;
         std::printf("run %d: %.0f collisions in %.3f s CPU (%.3f s wall): %.4g Mcoll/s (wall %.4g), %.4g ns/collision, "
                     "%.4g events/collision\n",
-                    r + 1, done, cpu, scheduler.wallSeconds(), rate / 1e6, wallRate / 1e6, 1e9 / rate, events);
+                    r + 1, done, cpu, wall, rate / 1e6, wallRate / 1e6, 1e9 / rate, events);
         if (rate > best) best = rate, bestEvents = events, bestWall = wallRate;
     }
     const long hwm = statusKiB("VmHWM");
