@@ -23,5 +23,5 @@ grep '^RESULT' "$work/log"
 total=$(awk '/^# equilibrated/ { t += $3 } /^run [0-9]+:/ { t += $3 } END { printf "%d", t }' "$work/log")
 show=Ir; [ "$branches" = yes ] && show=Ir,Bcm
 callgrind_annotate --inclusive=yes --show="$show" "$work/out" 2>/dev/null | grep -m1 'Scheduler::run' | awk -v total="$total" -v b="$branches" '{
-    gsub(",", "", $1); printf "Scheduler::run: %d instructions, %.0f per collision (%d collisions)\n", $1, $1 / total, total
+    gsub(",", "", $1); printf "Scheduler::run: %.0f instructions, %.0f per collision (%d collisions)\n", $1, $1 / total, total
     if (b == "yes") { gsub(",", "", $3); printf "mispredicted conditional branches (valgrind model): %.1f per collision\n", $3 / total } }'
