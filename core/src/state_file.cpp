@@ -378,24 +378,25 @@ std::size_t nestingDepth(const std::string& text) {
 
 }  // namespace
 
-ptree parseXml(const std::string& text, const std::string& path) {
+ptree parseXml(std::string text, const std::string& path) {
     constexpr std::size_t kMaxDepth = 64;  // a state file nests 4 deep
     if (const std::size_t depth = nestingDepth(text); depth > kMaxDepth)
         throw InputError(path + ": elements nested " + std::to_string(depth) + " deep (a state file nests a few levels; at most " +
                          std::to_string(kMaxDepth) + " are read)");
+    // What boost::property_tree::read_xml does with trim_whitespace, but parsing the text where it lies:
+    // read_xml copies its stream into a buffer of its own first, and at N = 10^6 that copy was 226 MB of the
+    // 759 MB that loading a state peaked at. The same parser, flags and node conversion, so the same tree.
+    namespace rx = boost::property_tree::detail::rapidxml;
+    constexpr int kFlags = rx::parse_normalize_whitespace | rx::parse_trim_whitespace | rx::parse_comment_nodes;
     ptree tree;
-    // The parser reads from a stream: one over the text as it is, not a std::istringstream (a copy of it).
-    struct TextBuffer : std::streambuf {
-        explicit TextBuffer(const std::string& t) {
-            char* begin = const_cast<char*>(t.data());  // only ever read
-            setg(begin, begin, begin + t.size());
-        }
-    } buffer(text);
-    std::istream in(&buffer);
     try {
-        boost::property_tree::read_xml(in, tree, boost::property_tree::xml_parser::trim_whitespace);
-    } catch (const boost::property_tree::xml_parser_error& e) {
-        throw InputError(path + ": malformed XML at line " + std::to_string(e.line()) + ": " + e.message());
+        rx::xml_document<char> doc;
+        doc.parse<kFlags>(text.data());  // in place: the text is ours, and ends in a terminating zero
+        for (rx::xml_node<char>* child = doc.first_node(); child; child = child->next_sibling())
+            boost::property_tree::xml_parser::read_xml_node(child, tree, boost::property_tree::xml_parser::trim_whitespace);
+    } catch (const rx::parse_error& e) {
+        const long line = long(std::count(text.data(), e.where<char>(), '\n') + 1);
+        throw InputError(path + ": malformed XML at line " + std::to_string(line) + ": " + e.what());
     }
     return tree;
 }

@@ -22,7 +22,7 @@ void writeAtomically(const std::vector<std::pair<std::string, std::string>>& fil
 /// or it is a directory. Commands call it before the work, so a long run never ends unable to save.
 void checkWritable(const std::string& path);
 
-ptree parseXml(const std::string& text, const std::string& path);
+ptree parseXml(std::string text, const std::string& path);
 std::string formatXml(const ptree& tree);
 
 /// What a load verifies beyond the structure (every element, attribute, value and row): Physics also refuses
