@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -592,32 +593,127 @@ void savePlugin(ptree& parent, const std::string& tag, const P& plugin) {
     plugin.save(writer);
 }
 
-std::string particleRows(const System& sys) {
+/// Emits text a piece at a time (a megabyte or so), for rows too long to hold as one string.
+using Emit = std::function<void(const std::string&)>;
+constexpr std::size_t kRowChunk = std::size_t(1) << 20;
+
+void emitParticleRows(const System& sys, const Emit& emit) {
     std::string out = "\n";
-    out.reserve(sys.size() * 180);
+    out.reserve(kRowChunk + 256);
     for (std::size_t i = 0; i < sys.size(); ++i) {
         const Particle& p = sys.particles[i];
         out += std::to_string(i) + ' ' + std::to_string(p.species);
         for (int a = 0; a < 3; ++a) out += ' ' + formatDouble(p.r[a]);
         for (int a = 0; a < 3; ++a) out += ' ' + formatDouble(p.v[a]);
         out += ' ' + formatDouble(p.t) + ' ' + std::to_string(p.count) + '\n';
+        if (out.size() >= kRowChunk) emit(out), out.clear();
     }
-    return out;
+    emit(out);
 }
 
-std::string eventRows(const System& sys) {
+void emitEventRows(const System& sys, const Emit& emit) {
     std::string out = "\n";
+    out.reserve(kRowChunk + 256);
     for (std::size_t i = 0; i < sys.pendingEvents.size(); ++i) {
         const PendingEvent& e = sys.pendingEvents[i];
         out += std::to_string(i) + ' ' + (e.kind == PendingEvent::None ? std::string("inf") : formatDouble(e.time)) + ' ' +
                std::to_string(int(e.kind)) + ' ' + std::to_string(e.partner) + ' ' + std::to_string(e.partnerCount) + '\n';
+        if (out.size() >= kRowChunk) emit(out), out.clear();
     }
+    emit(out);
+}
+
+/// Rows written into the output where the tree holds a placeholder, so that at N = 10^6 the particle and event
+/// rows (150 MB of text) never exist as strings, nor as the copy Boost's writer makes of each element's text.
+/// A placeholder is "\x01rows:K\x01" (K: the index of its writer): no state file holds a byte 0x01.
+class DeferredRows {
+public:
+    using Writer = std::function<void(const Emit&)>;
+    std::string add(Writer writer) {
+        writers_.push_back(std::move(writer));
+        return std::string(1, kMark) + "rows:" + std::to_string(writers_.size() - 1) + kMark;
+    }
+    /// Writes row set `k` if `name` is "rows:K" of one of them; false otherwise.
+    bool write(const std::string& name, const Emit& emit) const {
+        if (name.rfind("rows:", 0) != 0) return false;
+        const std::string digits = name.substr(5);
+        if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return false;
+        const std::size_t k = std::stoul(digits);
+        if (k >= writers_.size()) return false;
+        writers_[k](emit);
+        return true;
+    }
+    static constexpr char kMark = '\x01';
+
+private:
+    std::vector<Writer> writers_;
+};
+
+/// A stream buffer in front of `out` that passes bytes on, except that it replaces the placeholders of `rows`
+/// by their rows.
+class RowFilter : public std::streambuf {
+public:
+    RowFilter(std::streambuf& out, const DeferredRows& rows) : out_(out), rows_(rows) {}
+    /// Passes on a placeholder cut short at the end (never, for a tree with whole placeholders).
+    void finish() {
+        if (inMark_) pass(std::string(1, DeferredRows::kMark) + mark_);
+        inMark_ = false;
+    }
+
+protected:
+    std::streamsize xsputn(const char* s, std::streamsize n) override {
+        for (std::streamsize k = 0; k < n;) {
+            if (!inMark_) {
+                const char* mark = static_cast<const char*>(std::memchr(s + k, DeferredRows::kMark, std::size_t(n - k)));
+                const std::streamsize plain = mark ? mark - (s + k) : n - k;
+                out_.sputn(s + k, plain);
+                k += plain;
+                if (mark) inMark_ = true, mark_.clear(), ++k;
+                continue;
+            }
+            const char c = s[k++];
+            if (c != DeferredRows::kMark && mark_.size() < 32) {
+                mark_ += c;
+                continue;
+            }
+            inMark_ = false;
+            if (c == DeferredRows::kMark && rows_.write(mark_, [this](const std::string& text) { pass(text); })) continue;
+            pass(std::string(1, DeferredRows::kMark) + mark_);
+            if (c == DeferredRows::kMark) inMark_ = true, mark_.clear();
+            else pass(std::string(1, c));
+        }
+        return n;
+    }
+    int_type overflow(int_type c) override {
+        if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+        const char ch = traits_type::to_char_type(c);
+        xsputn(&ch, 1);
+        return c;
+    }
+
+private:
+    void pass(const std::string& text) { out_.sputn(text.data(), std::streamsize(text.size())); }
+    std::streambuf& out_;
+    const DeferredRows& rows_;
+    bool inMark_ = false;
+    std::string mark_;
+};
+
+std::string collect(const std::function<void(const Emit&)>& rows) {
+    std::string out;
+    rows([&](const std::string& text) { out += text; });
     return out;
 }
 
+/// stateToTree, the particle and event rows deferred to `deferred` if given.
+ptree stateTree(const System& sys, DeferredRows* deferred);
+
 }  // namespace
 
-ptree stateToTree(const System& sys) {
+ptree stateToTree(const System& sys) { return stateTree(sys, nullptr); }
+
+namespace {
+ptree stateTree(const System& sys, DeferredRows* deferred) {
     ptree tree;
     ptree& root = tree.add("Ricochet", "");
     root.put("<xmlattr>.version", kFormatVersion);
@@ -653,27 +749,33 @@ ptree stateToTree(const System& sys) {
     ptree& outputs = root.add("Outputs", "");
     for (const auto& o : sys.outputs) savePlugin(outputs, "Output", *o);
 
+    auto rows = [&](DeferredRows::Writer writer) { return deferred ? deferred->add(std::move(writer)) : collect(writer); };
     ptree& particles = root.add_child("Particles", ptree());
-    particles.data() = particleRows(sys);  // moved in: a copy is 100 MB at N = 10^6
+    particles.data() = rows([&sys](const Emit& emit) { emitParticleRows(sys, emit); });  // 100 MB at N = 10^6
     particles.put("<xmlattr>.count", sys.size());
     particles.put("<xmlattr>.columns", join(kParticleColumns, " "));
     if (!sys.pendingEvents.empty()) {
         ptree& events = root.add_child("Events", ptree());
-        events.data() = eventRows(sys);
+        events.data() = rows([&sys](const Emit& emit) { emitEventRows(sys, emit); });
         events.put("<xmlattr>.columns", join(kEventColumns, " "));
     }
     return tree;
 }
+}  // namespace
 
 void saveState(const System& system, const std::string& path) {
     if (!endsWith(path, ".gz")) return writeAtomically(path, formatXml(stateToTree(system)));
     // Formatted straight into the compressor: the XML never exists uncompressed as a whole.
     std::vector<std::pair<std::string, std::string>> file(1, {path, std::string()});
     {
-        const ptree tree = stateToTree(system);
+        DeferredRows rows;
+        const ptree tree = stateTree(system, &rows);
         GzipBuffer buffer(file[0].second);
-        std::ostream out(&buffer);
+        RowFilter filter(buffer, rows);
+        std::ostream out(&filter);
         writeXml(out, tree);
+        out.flush();
+        filter.finish();
         buffer.finish();
     }
     writeEncodedAtomically(file);

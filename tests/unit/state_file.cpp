@@ -140,6 +140,22 @@ BOOST_AUTO_TEST_CASE(a_state_compressed_as_it_is_formatted_equals_its_xml_compre
     BOOST_TEST((readMaybeCompressed(dir / "big.xml.gz") == xml));
 }
 
+BOOST_AUTO_TEST_CASE(rows_written_in_pieces_into_a_compressed_state_are_the_rows_of_its_xml) {
+    // A .gz state's particle and event rows are written a megabyte at a time where the tree holds a
+    // placeholder: with 10 976 particles the particle rows run over a piece's end, and the file must still be the plain XML.
+    Dir dir;
+    auto sys = test::lattice(14, 14, 14, 0.45, 1.0, 5);
+    test::runAndExport(*sys, test::collisions(40000));
+    BOOST_REQUIRE(sys->pendingEvents.size() == sys->size());
+    saveState(*sys, dir / "r.xml");
+    saveState(*sys, dir / "r.xml.gz");
+    const std::string xml = test::readFile(dir / "r.xml");
+    const std::size_t rows = xml.find("</Particles>") - xml.find("<Particles");
+    BOOST_REQUIRE_MESSAGE(rows > (std::size_t(1) << 20), "particle rows of " << rows << " bytes: not over a piece");
+    BOOST_TEST(xml.find('\x01') == std::string::npos);
+    BOOST_TEST(test::firstDifference(readMaybeCompressed(dir / "r.xml.gz"), xml) == "identical");
+}
+
 BOOST_AUTO_TEST_CASE(running_state_round_trips_byte_for_byte_through_a_scheduler) {
     // load -> Scheduler (which builds the neighbourhood from the saved cells) -> exportEvents -> save.
     Dir dir;
