@@ -97,13 +97,10 @@ public:
     }
 
     void gather(std::uint32_t i, double now, Candidates& out) const override {
-        const std::uint32_t n = lists_.length(i);
         if (crossing_[i]) updateImages(i, now);
-        const std::uint32_t* entries = lists_.list(i);
-        const Particle* particles = sys_.particles.data();
-        // The partners' records are fetched while the rest of the prediction is computed.
-        prefetchRecords(entries, n, particles);
-        out.view(entries, n);
+        // The partners' records were asked for already: by the scheduler's look-ahead (prefetchCandidates) or,
+        // for a list just made, by execute (as NeighbourList).
+        out.view(lists_.list(i), lists_.length(i));
     }
 
     void prefetch(std::uint32_t i) const override {
@@ -146,6 +143,7 @@ public:
         rebuilt_[i] = ++lastRebuild_;
         scanFor(i, /*fromScratch=*/false);
         lists_.updatePartners(i, watchImages());
+        prefetchCandidates(i);  // the new partners' records, which the prediction that follows reads
         return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
     }
 
