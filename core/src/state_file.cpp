@@ -597,30 +597,34 @@ void savePlugin(ptree& parent, const std::string& tag, const P& plugin) {
 using Emit = std::function<void(const std::string&)>;
 constexpr std::size_t kRowChunk = std::size_t(1) << 20;
 
-void emitParticleRows(const System& sys, const Emit& emit) {
+/// Emits "\n" and then row(i, text) appended for each i < count, a piece at a time.
+template <class Row>
+void emitRows(std::size_t count, Row&& row, const Emit& emit) {
     std::string out = "\n";
     out.reserve(kRowChunk + 256);
-    for (std::size_t i = 0; i < sys.size(); ++i) {
-        const Particle& p = sys.particles[i];
-        out += std::to_string(i) + ' ' + std::to_string(p.species);
-        for (int a = 0; a < 3; ++a) out += ' ' + formatDouble(p.r[a]);
-        for (int a = 0; a < 3; ++a) out += ' ' + formatDouble(p.v[a]);
-        out += ' ' + formatDouble(p.t) + ' ' + std::to_string(p.count) + '\n';
+    for (std::size_t i = 0; i < count; ++i) {
+        row(i, out);
         if (out.size() >= kRowChunk) emit(out), out.clear();
     }
     emit(out);
 }
 
+void emitParticleRows(const System& sys, const Emit& emit) {
+    emitRows(sys.size(), [&sys](std::size_t i, std::string& out) {
+        const Particle& p = sys.particles[i];
+        out += std::to_string(i) + ' ' + std::to_string(p.species);
+        for (int a = 0; a < 3; ++a) out += ' ' + formatDouble(p.r[a]);
+        for (int a = 0; a < 3; ++a) out += ' ' + formatDouble(p.v[a]);
+        out += ' ' + formatDouble(p.t) + ' ' + std::to_string(p.count) + '\n';
+    }, emit);
+}
+
 void emitEventRows(const System& sys, const Emit& emit) {
-    std::string out = "\n";
-    out.reserve(kRowChunk + 256);
-    for (std::size_t i = 0; i < sys.pendingEvents.size(); ++i) {
+    emitRows(sys.pendingEvents.size(), [&sys](std::size_t i, std::string& out) {
         const PendingEvent& e = sys.pendingEvents[i];
         out += std::to_string(i) + ' ' + (e.kind == PendingEvent::None ? std::string("inf") : formatDouble(e.time)) + ' ' +
                std::to_string(int(e.kind)) + ' ' + std::to_string(e.partner) + ' ' + std::to_string(e.partnerCount) + '\n';
-        if (out.size() >= kRowChunk) emit(out), out.clear();
-    }
-    emit(out);
+    }, emit);
 }
 
 /// Rows written into the output where the tree holds a placeholder, so that at N = 10^6 the particle and event
