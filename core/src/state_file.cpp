@@ -1,5 +1,8 @@
 #include "ricochet/state_file.hpp"
 
+#include "ricochet/deferred_text.hpp"
+#include "ricochet/row_text.hpp"
+
 #include "ricochet/errors.hpp"
 #include "ricochet/output_sections.hpp"
 #include "ricochet/plugin_loader.hpp"
@@ -35,6 +38,13 @@ std::string gunzip(const std::string& bytes, const std::string& path) {
     z_stream z{};
     if (inflateInit2(&z, 15 + 32) != Z_OK) throw InputError(path + ": cannot initialise zlib");
     std::string out;
+    // The size gzip records (modulo 2^32), trusted up to a ratio no state file reaches: growing by doubling
+    // held the old and the new buffer at once, 1.5 times the text.
+    if (bytes.size() >= 18) {
+        const auto* tail = reinterpret_cast<const unsigned char*>(bytes.data() + bytes.size() - 4);
+        const std::size_t recorded = std::size_t(tail[0]) | std::size_t(tail[1]) << 8 | std::size_t(tail[2]) << 16 | std::size_t(tail[3]) << 24;
+        out.reserve(std::min(recorded, bytes.size() * 64));
+    }
     z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
     z.avail_in = uInt(bytes.size());
     char buffer[1 << 16];
@@ -62,9 +72,13 @@ std::string gunzip(const std::string& bytes, const std::string& path) {
 /// A fixed header (no file name, no time stamp) so equal states give equal files byte for byte. Deflate's output
 /// does not depend on how its input and output are cut into chunks: these are the bytes one deflate call over
 /// the whole text gives, as files were written before (tests/unit/state_file.cpp compares the two).
+/// Where a file's bytes go, a piece at a time, and what produces them.
+using Sink = std::function<void(const char*, std::size_t)>;
+using Producer = std::function<void(const Sink&)>;
+
 class GzipBuffer : public std::streambuf {
 public:
-    explicit GzipBuffer(std::string& out) : out_(out) {
+    explicit GzipBuffer(Sink sink) : sink_(std::move(sink)) {
         deflateInit2(&z_, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
         setp(in_, in_ + sizeof in_);
     }
@@ -90,25 +104,23 @@ private:
         z_.avail_in = uInt(pptr() - pbase());
         int rc = Z_OK;
         do {
-            const std::size_t used = out_.size();
-            out_.resize(used + kOutChunk);
-            z_.next_out = reinterpret_cast<Bytef*>(out_.data() + used);
-            z_.avail_out = uInt(kOutChunk);
+            z_.next_out = reinterpret_cast<Bytef*>(out_);
+            z_.avail_out = uInt(sizeof out_);
             rc = deflate(&z_, flush);
-            out_.resize(used + kOutChunk - z_.avail_out);
             if (rc == Z_STREAM_ERROR) throw RunError("internal error: zlib refused to compress a state");
+            if (sizeof out_ > z_.avail_out) sink_(out_, sizeof out_ - z_.avail_out);
         } while (z_.avail_in > 0 || (flush == Z_FINISH && rc != Z_STREAM_END));
         setp(in_, in_ + sizeof in_);
     }
-    static constexpr std::size_t kOutChunk = std::size_t(1) << 16;
     z_stream z_{};
-    std::string& out_;
+    Sink sink_;
     char in_[1 << 16];
+    char out_[1 << 16];
 };
 
 std::string gzip(const std::string& bytes) {
     std::string out;
-    GzipBuffer buffer(out);
+    GzipBuffer buffer([&out](const char* data, std::size_t n) { out.append(data, n); });
     buffer.sputn(bytes.data(), std::streamsize(bytes.size()));
     buffer.finish();
     return out;
@@ -125,43 +137,6 @@ const ptree& child(const ptree& parent, const std::string& name, const std::stri
     if (!c) throw InputError(where + ": missing element <" + name + ">");
     return *c;
 }
-
-/// Reads whitespace-separated numbers from an element's text, in rows of `columns`.
-class RowReader {
-public:
-    RowReader(const std::string& text, std::vector<std::string> columns, std::string where, std::string noun = "row")
-        : text_(text), columns_(std::move(columns)), where_(std::move(where)), noun_(std::move(noun)) {}
-    bool next() {
-        // Rows are written one per line, but the parser collapses whitespace: a row is the next `columns` values.
-        while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
-        if (pos_ >= text_.size()) return false;
-        fields_.clear();
-        for (std::size_t c = 0; c < columns_.size(); ++c) {
-            while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
-            std::size_t start = pos_;
-            while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
-            if (start == pos_)
-                throw InputError(where_ + ": " + noun_ + " " + std::to_string(row_) + " ends after " + std::to_string(c) +
-                                 " of " + std::to_string(columns_.size()) + " columns (" + join(columns_, " ") + ")");
-            fields_.emplace_back(text_.data() + start, pos_ - start);
-        }
-        ++row_;
-        return true;
-    }
-    double real(std::size_t c) const { return parseDouble(fields_[c], context(c)); }
-    long long integer(std::size_t c) const { return parseInteger(fields_[c], context(c)); }
-    std::size_t row() const { return row_ - 1; }
-
-private:
-    std::string context(std::size_t c) const {
-        return where_ + ": " + noun_ + " " + std::to_string(row_ - 1) + ", column " + columns_[c];
-    }
-    const std::string& text_;
-    std::vector<std::string> columns_;
-    std::string where_, noun_;
-    std::size_t pos_ = 0, row_ = 0;
-    std::vector<std::string_view> fields_;
-};
 
 const std::vector<std::string> kParticleColumns{"id", "species", "x", "y", "z", "vx", "vy", "vz", "t", "count"};
 const std::vector<std::string> kEventColumns{"id", "time", "kind", "partner", "partner_count"};
@@ -186,11 +161,10 @@ void loadParticles(System& system, const ptree& element, const std::string& wher
     if (count < 1) throw InputError(where + ": count=" + std::to_string(count) + ": a state needs at least one particle");
     if (count > (long long)UINT32_MAX)
         throw InputError(where + ": count=" + std::to_string(count) + ": more particles than ids (2^32)");
-    const std::string& text = element.data();  // read in place: at N = 10^6 a copy is 100 MB
-    RowReader rows(text, kParticleColumns, where, "particle");
+    TextRows rows(element, kParticleColumns, where, "particle");
     // Reserve no more than the text can hold (a row is at least 20 characters): a corrupt count must not
     // allocate memory the rows never fill.
-    system.particles.reserve(std::size_t(std::min<long long>(count, (long long)(text.size() / 20) + 1)));
+    system.particles.reserve(std::size_t(std::min<long long>(count, (long long)(elementTextSize(element) / 20) + 1)));
     while (rows.next()) {
         long long id = rows.integer(0);
         if (id != (long long)rows.row())
@@ -222,8 +196,7 @@ void loadParticles(System& system, const ptree& element, const std::string& wher
 
 void loadEvents(System& system, const ptree& element, const std::string& where) {
     checkColumns(element, kEventColumns, where);
-    const std::string& text = element.data();
-    RowReader rows(text, kEventColumns, where);
+    TextRows rows(element, kEventColumns, where);
     system.pendingEvents.assign(system.size(), PendingEvent{});
     std::size_t n = 0;
     while (rows.next()) {
@@ -246,19 +219,42 @@ void loadEvents(System& system, const ptree& element, const std::string& where) 
 
 }  // namespace
 
-std::string readMaybeCompressed(const std::string& path) {
+namespace {
+
+/// The file's bytes as they are on disk, and whether they are gzip-compressed. Throws InputError naming the file.
+std::string readFileBytes(const std::string& path, bool& compressed) {
     struct stat st;
     if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw InputError(path + ": is a directory, not a state file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    std::string bytes = buffer.str();
+    std::string bytes;
+    if (S_ISREG(st.st_mode)) {  // read in one piece: through a string stream it was two copies of the file at once
+        bytes.resize(std::size_t(st.st_size));
+        in.read(bytes.data(), std::streamsize(bytes.size()));
+        bytes.resize(std::size_t(in.gcount()));
+        if (in.gcount() == std::streamsize(st.st_size) && in.peek() != std::ifstream::traits_type::eof()) {
+            std::ostringstream rest;  // the file grew while it was read
+            rest << in.rdbuf();
+            bytes += rest.str();
+        }
+    } else {
+        std::ostringstream buffer;
+        buffer << in.rdbuf();
+        bytes = buffer.str();
+    }
     if (in.bad()) throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
     if (bytes.empty()) throw InputError(path + ": the file is empty");
-    if (bytes.size() >= 2 && (unsigned char)bytes[0] == 0x1f && (unsigned char)bytes[1] == 0x8b) return gunzip(bytes, path);
-    if (endsWith(path, ".gz")) throw InputError(path + ": not a gzip file (name ends in .gz but the data is not compressed)");
+    compressed = bytes.size() >= 2 && (unsigned char)bytes[0] == 0x1f && (unsigned char)bytes[1] == 0x8b;
+    if (!compressed && endsWith(path, ".gz")) throw InputError(path + ": not a gzip file (name ends in .gz but the data is not compressed)");
     return bytes;
+}
+
+}  // namespace
+
+std::string readMaybeCompressed(const std::string& path) {
+    bool compressed = false;
+    std::string bytes = readFileBytes(path, compressed);
+    return compressed ? gunzip(bytes, path) : bytes;
 }
 
 namespace {
@@ -281,12 +277,21 @@ std::string folderOf(const std::string& path) {
     return slash == 0 ? "/" : path.substr(0, slash);
 }
 
-/// Writes and flushes `data` to `file`; on failure returns the errno, having removed `file` if `remove`.
-int writeFile(const std::string& file, const std::string& data, bool remove) {
+/// Writes and flushes what `produce` gives to `file`; on failure returns the errno, having removed `file` if
+/// `remove`. If `produce` throws, the file is closed (and removed if `remove`) and the exception passed on.
+int writeFile(const std::string& file, const Producer& produce, bool remove) {
     FILE* f = std::fopen(file.c_str(), "wb");
     if (!f) return errno ? errno : EIO;
     int error = 0;
-    if (std::fwrite(data.data(), 1, data.size(), f) != data.size()) error = errno ? errno : EIO;
+    try {
+        produce([&](const char* data, std::size_t n) {
+            if (!error && std::fwrite(data, 1, n, f) != n) error = errno ? errno : EIO;
+        });
+    } catch (...) {
+        std::fclose(f);
+        if (remove) std::remove(file.c_str());
+        throw;
+    }
     if (std::fflush(f) != 0 && !error) error = errno ? errno : EIO;
     if (::fsync(fileno(f)) != 0 && errno != EINVAL && errno != EROFS && !error) error = errno;
     if (std::fclose(f) != 0 && !error) error = errno ? errno : EIO;
@@ -307,19 +312,27 @@ void checkWritable(const std::string& path) {
 }
 
 namespace {
-/// writeAtomically's work, for bytes that are already as they go to disk (compressed if the name says so).
-void writeEncodedAtomically(const std::vector<std::pair<std::string, std::string>>& files);
+/// writeAtomically's work, for producers of the bytes as they go to disk (compressed if the name says so).
+void writeProducedAtomically(const std::vector<std::pair<std::string, Producer>>& files);
 }  // namespace
 
 void writeAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
-    std::vector<std::pair<std::string, std::string>> encoded;
-    encoded.reserve(files.size());
-    for (const auto& [path, bytes] : files) encoded.emplace_back(path, endsWith(path, ".gz") ? gzip(bytes) : bytes);
-    writeEncodedAtomically(encoded);
+    std::vector<std::pair<std::string, Producer>> producers;
+    producers.reserve(files.size());
+    for (const auto& [path, bytes] : files) {
+        const bool compress = endsWith(path, ".gz");
+        producers.emplace_back(path, [&bytes = bytes, compress](const Sink& sink) {
+            if (!compress) return sink(bytes.data(), bytes.size());
+            GzipBuffer buffer(sink);
+            buffer.sputn(bytes.data(), std::streamsize(bytes.size()));
+            buffer.finish();
+        });
+    }
+    writeProducedAtomically(producers);
 }
 
 namespace {
-void writeEncodedAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
+void writeProducedAtomically(const std::vector<std::pair<std::string, Producer>>& files) {
     // Phase 1: every file to a temporary next to its target (or in place, for devices and pipes). Any failure
     // removes the temporaries written so far: no target has been touched yet.
     std::vector<std::string> temporaries(files.size());
@@ -335,7 +348,15 @@ void writeEncodedAtomically(const std::vector<std::pair<std::string, std::string
         }
         const bool inPlace = isSpecialFile(path);
         if (!inPlace) temporaries[k] = path + ".tmp." + std::to_string(::getpid());
-        if (const int error = writeFile(inPlace ? path : temporaries[k], data, !inPlace)) {
+        int error = 0;
+        try {
+            error = writeFile(inPlace ? path : temporaries[k], data, !inPlace);
+        } catch (...) {  // the producer failed: writeFile removed its temporary
+            temporaries[k].clear();
+            abandon(k);
+            throw;
+        }
+        if (error) {
             temporaries[k].clear();
             abandon(k);
             std::string others = files.size() > 1 ? "; no output of this command was replaced" : "";
@@ -527,7 +548,7 @@ std::unique_ptr<System> stateFromTree(const ptree& tree, const std::string& path
             throw InputError(at + "<Random>: seed='" + text + "' is not an integer in [0, 2^64)");
         sys.seed = seed;
     }
-    std::string rngState = random.get_value<std::string>();
+    std::string rngState = elementText(random);
     if (rngState.empty()) sys.reseed(sys.seed);
     else {
         std::istringstream in(rngState);
@@ -574,9 +595,22 @@ std::unique_ptr<System> stateFromTree(const ptree& tree, const std::string& path
     return system;
 }
 
+namespace {
+/// Texts longer than this are read from the file where the tree holds a mark (rows; nothing else is as long).
+constexpr std::size_t kLongText = std::size_t(1) << 16;
+}  // namespace
+
 std::unique_ptr<System> loadState(const std::string& path, LoadChecks checks) {
-    // Two statements, so that the file's text (126 MB at N = 10^6) is freed before the state is built.
-    const ptree tree = parseXml(readMaybeCompressed(path), path);
+    // The tree is parsed from the file's skeleton: its long texts (the rows: 200 MB and more at N = 10^6) are
+    // marks, and are inflated again from the file a piece at a time as the state is built from them. Only the
+    // file's compressed bytes and what is built from the rows are in memory at once.
+    detail::DeferredTexts texts;
+    texts.path = path;
+    texts.bytes = readFileBytes(path, texts.compressed);
+    const ptree tree = parseXml(detail::skeletonOf(texts, kLongText), path);
+    if (texts.strayMarkLine && tree.get_child_optional("Ricochet"))  // (else the missing root is the better message)
+        throw InputError(path + ": line " + std::to_string(texts.strayMarkLine) + " holds a byte 0x01, which XML does not allow");
+    detail::LoadScope scope(texts);
     return stateFromTree(tree, path, checks);
 }
 
@@ -593,24 +627,11 @@ void savePlugin(ptree& parent, const std::string& tag, const P& plugin) {
     plugin.save(writer);
 }
 
-/// Emits text a piece at a time (a megabyte or so), for rows too long to hold as one string.
-using Emit = std::function<void(const std::string&)>;
-constexpr std::size_t kRowChunk = std::size_t(1) << 20;
-
-/// Emits "\n" and then row(i, text) appended for each i < count, a piece at a time.
-template <class Row>
-void emitRows(std::size_t count, Row&& row, const Emit& emit) {
-    std::string out = "\n";
-    out.reserve(kRowChunk + 256);
-    for (std::size_t i = 0; i < count; ++i) {
-        row(i, out);
-        if (out.size() >= kRowChunk) emit(out), out.clear();
-    }
-    emit(out);
-}
+using detail::DeferredRows;
+using detail::Emit;
 
 void emitParticleRows(const System& sys, const Emit& emit) {
-    emitRows(sys.size(), [&sys](std::size_t i, std::string& out) {
+    detail::emitRows(sys.size(), [&sys](std::size_t i, std::string& out) {
         const Particle& p = sys.particles[i];
         out += std::to_string(i) + ' ' + std::to_string(p.species);
         for (int a = 0; a < 3; ++a) out += ' ' + formatDouble(p.r[a]);
@@ -620,38 +641,12 @@ void emitParticleRows(const System& sys, const Emit& emit) {
 }
 
 void emitEventRows(const System& sys, const Emit& emit) {
-    emitRows(sys.pendingEvents.size(), [&sys](std::size_t i, std::string& out) {
+    detail::emitRows(sys.pendingEvents.size(), [&sys](std::size_t i, std::string& out) {
         const PendingEvent& e = sys.pendingEvents[i];
         out += std::to_string(i) + ' ' + (e.kind == PendingEvent::None ? std::string("inf") : formatDouble(e.time)) + ' ' +
                std::to_string(int(e.kind)) + ' ' + std::to_string(e.partner) + ' ' + std::to_string(e.partnerCount) + '\n';
     }, emit);
 }
-
-/// Rows written into the output where the tree holds a placeholder, so that at N = 10^6 the particle and event
-/// rows (150 MB of text) never exist as strings, nor as the copy Boost's writer makes of each element's text.
-/// A placeholder is "\x01rows:K\x01" (K: the index of its writer): no state file holds a byte 0x01.
-class DeferredRows {
-public:
-    using Writer = std::function<void(const Emit&)>;
-    std::string add(Writer writer) {
-        writers_.push_back(std::move(writer));
-        return std::string(1, kMark) + "rows:" + std::to_string(writers_.size() - 1) + kMark;
-    }
-    /// Writes row set `k` if `name` is "rows:K" of one of them; false otherwise.
-    bool write(const std::string& name, const Emit& emit) const {
-        if (name.rfind("rows:", 0) != 0) return false;
-        const std::string digits = name.substr(5);
-        if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return false;
-        const std::size_t k = std::stoul(digits);
-        if (k >= writers_.size()) return false;
-        writers_[k](emit);
-        return true;
-    }
-    static constexpr char kMark = '\x01';
-
-private:
-    std::vector<Writer> writers_;
-};
 
 /// A stream buffer in front of `out` that passes bytes on, except that it replaces the placeholders of `rows`
 /// by their rows.
@@ -660,7 +655,7 @@ public:
     RowFilter(std::streambuf& out, const DeferredRows& rows) : out_(out), rows_(rows) {}
     /// Passes on a placeholder cut short at the end (never, for a tree with whole placeholders).
     void finish() {
-        if (inMark_) pass(std::string(1, DeferredRows::kMark) + mark_);
+        if (inMark_) pass(std::string(1, detail::kMark) + mark_);
         inMark_ = false;
     }
 
@@ -668,7 +663,7 @@ protected:
     std::streamsize xsputn(const char* s, std::streamsize n) override {
         for (std::streamsize k = 0; k < n;) {
             if (!inMark_) {
-                const char* mark = static_cast<const char*>(std::memchr(s + k, DeferredRows::kMark, std::size_t(n - k)));
+                const char* mark = static_cast<const char*>(std::memchr(s + k, detail::kMark, std::size_t(n - k)));
                 const std::streamsize plain = mark ? mark - (s + k) : n - k;
                 out_.sputn(s + k, plain);
                 k += plain;
@@ -676,14 +671,14 @@ protected:
                 continue;
             }
             const char c = s[k++];
-            if (c != DeferredRows::kMark && mark_.size() < 32) {
+            if (c != detail::kMark && mark_.size() < 32) {
                 mark_ += c;
                 continue;
             }
             inMark_ = false;
-            if (c == DeferredRows::kMark && rows_.write(mark_, [this](const std::string& text) { pass(text); })) continue;
-            pass(std::string(1, DeferredRows::kMark) + mark_);
-            if (c == DeferredRows::kMark) inMark_ = true, mark_.clear();
+            if (c == detail::kMark && rows_.write(mark_, [this](const std::string& text) { pass(text); })) continue;
+            pass(std::string(1, detail::kMark) + mark_);
+            if (c == detail::kMark) inMark_ = true, mark_.clear();
             else pass(std::string(1, c));
         }
         return n;
@@ -769,20 +764,20 @@ ptree stateTree(const System& sys, DeferredRows* deferred) {
 
 void saveState(const System& system, const std::string& path) {
     if (!endsWith(path, ".gz")) return writeAtomically(path, formatXml(stateToTree(system)));
-    // Formatted straight into the compressor: the XML never exists uncompressed as a whole.
-    std::vector<std::pair<std::string, std::string>> file(1, {path, std::string()});
-    {
+    // Formatted straight into the compressor, and from it into the file: neither the XML nor the compressed
+    // bytes exist as a whole.
+    writeProducedAtomically({{path, [&system](const Sink& sink) {
         DeferredRows rows;
+        detail::SaveScope scope(rows);  // plugins' addRows defer their rows to it as well
         const ptree tree = stateTree(system, &rows);
-        GzipBuffer buffer(file[0].second);
+        GzipBuffer buffer(sink);
         RowFilter filter(buffer, rows);
         std::ostream out(&filter);
         writeXml(out, tree);
         out.flush();
         filter.finish();
         buffer.finish();
-    }
-    writeEncodedAtomically(file);
+    }}});
 }
 
 }  // namespace ricochet

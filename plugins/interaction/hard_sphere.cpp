@@ -20,6 +20,7 @@
 // collisions; they are saved as <LastCollisions> rows, so a continued run is exact.
 #include "ricochet/errors.hpp"
 #include "ricochet/registry.hpp"
+#include "ricochet/row_text.hpp"
 #include "ricochet/scheduler.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
@@ -71,7 +72,7 @@ public:
         tracking_ = !elastic_ && (tc_ > 0 || collapseCollisions_ > 0);
         if (tracking_) {
             history_.assign(sys_.size(), History{});
-            if (auto rows = config.element().get_child_optional("LastCollisions")) loadHistory(rows->data(), config.where());
+            if (auto rows = config.element().get_child_optional("LastCollisions")) loadHistory(*rows, config.where());
             initialFreeTime_ = enskogFreeTime();
         }
     }
@@ -83,7 +84,7 @@ public:
         out.set("collapse_collisions", (long long)collapseCollisions_);
         out.set("collapse_window", collapseWindow_);
         out.set("simd", simd_);
-        if (tracking_ && history_.size() == sys_.size()) out.element().add("LastCollisions", historyRows());
+        if (tracking_ && history_.size() == sys_.size()) addHistoryRows(out.element());
     }
     double range() const override { return sys_.maxDiameter(); }
     void onRebase(double shift) override {
@@ -212,33 +213,30 @@ private:
         Scheduler::requestStop(out.str());
     }
 
-    std::string historyRows() const {
+    void addHistoryRows(ptree& element) const {
         // One row per particle: id, local time of its last collision ("never"), current run of close collisions.
-        std::string text = "\n";
-        for (std::size_t i = 0; i < history_.size(); ++i) {
+        addRows(element, "LastCollisions", history_.size(), [this](std::size_t i, std::string& text) {
             const History& h = history_[i];
             text += std::to_string(i) + ' ' + (std::isfinite(h.last) ? formatDouble(h.last) : std::string("never")) + ' ' +
                     std::to_string(h.burst) + '\n';
-        }
-        return text;
+        });
     }
 
-    void loadHistory(const std::string& text, const std::string& where) {
-        std::istringstream in(text);
-        std::string id, last, burst;
+    void loadHistory(const ptree& element, const std::string& where) {
+        TextRows rows(element, {"id", "time", "burst"}, where + "<LastCollisions>");
         std::size_t k = 0;
-        while (in >> id >> last >> burst) {
+        while (rows.next()) {
             const std::string at = where + "<LastCollisions> row " + std::to_string(k);
             if (k >= history_.size())
                 throw InputError(where + "<LastCollisions>: more rows than the " + std::to_string(history_.size()) + " particles");
-            if (parseInteger(id, at + ": id") != (long long)k) throw InputError(at + ": id " + id + " out of order");
-            history_[k].last = last == "never" ? -INFINITY : parseDouble(last, at + ": time");
-            const long long b = parseInteger(burst, at + ": burst");
+            if (rows.integer(0) != (long long)k) throw InputError(at + ": id " + std::string(rows.field(0)) + " out of order");
+            history_[k].last = rows.field(1) == "never" ? -INFINITY : rows.real(1);
+            const long long b = rows.integer(2);
             if (b < 0) throw InputError(at + ": negative burst count");
             history_[k].burst = std::uint64_t(b);
             ++k;
         }
-        if (k != history_.size() || !(in.eof()))
+        if (k != history_.size())
             throw InputError(where + "<LastCollisions>: expected " + std::to_string(history_.size()) + " rows (id time burst), read " + std::to_string(k));
     }
 

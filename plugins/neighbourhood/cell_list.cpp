@@ -13,6 +13,7 @@
 #include "cell_grid.hpp"
 #include "stencil_rows.hpp"
 #include "ricochet/registry.hpp"
+#include "ricochet/row_text.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
 
@@ -79,7 +80,7 @@ public:
             if (c >= cells) throw InputError("CellList: saved cell " + std::to_string(c) + " of particle " + std::to_string(i) + " is outside the grid");
             member[i] = c;
         }
-        loaded_.clear();
+        decltype(loaded_)().swap(loaded_);  // freed: not needed once built
         built_ = true;
         grid_.fill(member);
         packable_ = sys_.size() <= Candidates::kMaxPackedId;
@@ -182,22 +183,26 @@ public:
 
     void saveParticleState(ptree& element) const override {
         const std::vector<std::uint32_t>& cells = built_ ? grid_.membership() : loaded_;  // loaded but never built: as read
-        std::string text = "\n";
-        for (std::size_t i = 0; i < cells.size(); ++i) text += std::to_string(cells[i]) + ((i + 1) % 16 ? " " : "\n");
-        element.add("Cells", text + "\n");
+        addRows(element, "Cells", cells.size(), [&cells](std::size_t i, std::string& out) {
+            out += std::to_string(cells[i]);
+            out += (i + 1) % 16 ? ' ' : '\n';
+            if (i + 1 == cells.size()) out += '\n';
+        });
     }
 
     void loadParticleState(const ptree& element, const std::string& where) override {
         auto cells = element.get_child_optional("Cells");
         if (!cells) throw InputError(where + ": a state with <Events> needs <Cells> (cell of each particle)");
-        std::istringstream in(cells->get_value<std::string>());
+        TextRows rows(*cells, {"cell"}, where + "<Cells>", "index");
         loaded_.clear();
-        long long c;
-        while (in >> c) {
+        loaded_.reserve(sys_.size());
+        while (loaded_.size() <= sys_.size() && rows.next()) {
+            const long long c = rows.integer(0);
             if (c < 0) throw InputError(where + "<Cells>: negative cell index");
+            if (c > UINT32_MAX) throw InputError(where + "<Cells>: cell index " + std::to_string(c) + " is out of range");
             loaded_.push_back(std::uint32_t(c));
         }
-        if (!in.eof() || loaded_.size() != sys_.size())
+        if (loaded_.size() != sys_.size())
             throw InputError(where + "<Cells>: expected " + std::to_string(sys_.size()) + " cell indices, read " + std::to_string(loaded_.size()));
     }
 

@@ -16,6 +16,7 @@
 #include "pair_lists.hpp"
 #include "../simd_support.hpp"
 #include "ricochet/registry.hpp"
+#include "ricochet/row_text.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
 
@@ -131,28 +132,21 @@ public:
     }
 
     void saveParticleState(ptree& element) const override {
-        std::string text = "\n";
-        if (built_)
-            for (std::size_t i = 0; i < centre_.size(); ++i) text += row(centre_[i], rebuilt_[i], window_[i]);
-        else
-            for (const auto& s : loaded_) text += row(s.centre, s.rebuilt, s.window);
-        element.add("Centres", text);
+        addRows(element, "Centres", built_ ? centre_.size() : loaded_.size(), [this](std::size_t i, std::string& out) {
+            out += built_ ? row(centre_[i], rebuilt_[i], window_[i]) : row(loaded_[i].centre, loaded_[i].rebuilt, loaded_[i].window);
+        });
     }
 
     void loadParticleState(const ptree& element, const std::string& where) override {
         auto centres = element.get_child_optional("Centres");
         if (!centres) throw InputError(where + ": a state with <Events> needs <Centres> (the list centre of each particle)");
-        std::istringstream in(centres->get_value<std::string>());
+        TextRows rows(*centres, {"x", "y", "z", "rebuild", "window"}, where + "<Centres>", "row", 1);
         loaded_.clear();
-        std::string x, y, z, rebuilt, window;
-        while (in >> x >> y >> z >> rebuilt >> window) {
-            const std::string what = where + "<Centres> row " + std::to_string(loaded_.size() + 1);
-            Saved s{Vec3(parseDouble(x, what), parseDouble(y, what), parseDouble(z, what)),
-                    std::uint64_t(parseInteger(rebuilt, what)), std::int32_t(parseInteger(window, what))};
-            if (!s.centre.allFinite()) throw InputError(what + ": the centre is not a finite position");
-            loaded_.push_back(s);
-        }
-        if (!in.eof() || loaded_.size() != sys_.size())
+        loaded_.reserve(sys_.size());
+        while (loaded_.size() <= sys_.size() && rows.next())
+            loaded_.push_back(Saved{Vec3(rows.real(0), rows.real(1), rows.real(2)), std::uint64_t(rows.integer(3)),
+                                    std::int32_t(rows.integer(4))});
+        if (loaded_.size() != sys_.size())
             throw InputError(where + "<Centres>: expected " + std::to_string(sys_.size()) +
                              " rows of 5 numbers (x y z rebuild window), read " + std::to_string(loaded_.size()));
     }
@@ -257,7 +251,7 @@ private:
                                      std::to_string(i) + " is outside [0, " + std::to_string(grid_.cells(0)) + ")");
             }
         }
-        loaded_.clear();
+        decltype(loaded_)().swap(loaded_);  // freed: at N = 10^6 it is tens of MB while the lists are built
         built_ = true;
         faceAxes_.resize(sys_.size());
         for (std::uint32_t i = 0; i < sys_.size(); ++i) faceAxes_[i] = facesWithinReach(centre_[i]);

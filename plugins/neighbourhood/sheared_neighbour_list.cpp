@@ -25,6 +25,7 @@
 #include "pair_lists.hpp"
 #include "../simd_support.hpp"
 #include "ricochet/registry.hpp"
+#include "ricochet/row_text.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
 
@@ -148,34 +149,32 @@ public:
     }
 
     void saveParticleState(ptree& element) const override {
-        std::string text = "\n";
         const std::vector<Centre>& centres = built_ ? centre_ : loaded_;
         const std::vector<std::uint64_t>& rebuilt = built_ ? rebuilt_ : loadedRebuilt_;
-        for (std::size_t i = 0; i < centres.size(); ++i)
-            text += formatDouble(centres[i].x) + " " + formatDouble(centres[i].y) + " " + formatDouble(centres[i].z) + " " +
-                    formatDouble(centres[i].since) + " " + std::to_string(rebuilt[i]) + "\n";
-        element.add("Centres", text);
+        addRows(element, "Centres", centres.size(), [&centres, &rebuilt](std::size_t i, std::string& out) {
+            out += formatDouble(centres[i].x) + " " + formatDouble(centres[i].y) + " " + formatDouble(centres[i].z) + " " +
+                   formatDouble(centres[i].since) + " " + std::to_string(rebuilt[i]) + "\n";
+        });
     }
 
     void loadParticleState(const ptree& element, const std::string& where) override {
         auto centres = element.get_child_optional("Centres");
         if (!centres)
             throw InputError(where + ": a state with <Events> needs <Centres> (the list centre of each particle and when it was placed)");
-        std::istringstream in(centres->get_value<std::string>());
+        TextRows rows(*centres, {"x", "y", "z", "time", "rebuild"}, where + "<Centres>", "row", 1);
         loaded_.clear();
         loadedRebuilt_.clear();
-        std::string x, y, z, since, rebuilt;
-        while (in >> x >> y >> z >> since >> rebuilt) {
-            const std::string what = where + "<Centres> row " + std::to_string(loaded_.size() + 1);
-            Centre c{parseDouble(x, what), parseDouble(y, what), parseDouble(z, what), parseDouble(since, what), 0};
-            if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.since))
-                throw InputError(what + ": the centre and its time must be finite");
-            const long long seq = parseInteger(rebuilt, what);
-            if (seq < 0) throw InputError(what + ": negative rebuild sequence number " + rebuilt);
-            loaded_.push_back(c);
+        loaded_.reserve(sys_.size());
+        loadedRebuilt_.reserve(sys_.size());
+        while (loaded_.size() <= sys_.size() && rows.next()) {
+            const long long seq = rows.integer(4);
+            if (seq < 0)
+                throw InputError(where + "<Centres> row " + std::to_string(rows.row() + 1) + ": negative rebuild sequence number " +
+                                 std::string(rows.field(4)));
+            loaded_.push_back(Centre{rows.real(0), rows.real(1), rows.real(2), rows.real(3), 0});
             loadedRebuilt_.push_back(std::uint64_t(seq));
         }
-        if (!in.eof() || loaded_.size() != sys_.size())
+        if (loaded_.size() != sys_.size())
             throw InputError(where + "<Centres>: expected " + std::to_string(sys_.size()) +
                              " rows of 5 numbers (x y z time rebuild), read " + std::to_string(loaded_.size()));
     }
@@ -433,8 +432,8 @@ private:
         }
         faceFree_.resize(sys_.size());
         for (std::uint32_t i = 0; i < sys_.size(); ++i) faceFree_[i] = facesOutOfReach(centre_[i]);
-        loaded_.clear();
-        loadedRebuilt_.clear();
+        decltype(loaded_)().swap(loaded_);  // freed: at N = 10^6 it is tens of MB while the lists are built
+        decltype(loadedRebuilt_)().swap(loadedRebuilt_);  // freed, as loaded_
         built_ = true;
         lastRebuild_ = rebuilt_.empty() ? 0 : *std::max_element(rebuilt_.begin(), rebuilt_.end());
     }

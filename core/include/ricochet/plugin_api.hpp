@@ -5,6 +5,7 @@
 //   params.hpp      PluginSchema (declare parameters), Config (read them), ConfigWriter (save them)
 //   results.hpp     Results: scalars, vectors, matrices and tables written at the end of a run
 //   block_average.hpp  block averages with error estimates
+//   row_text.hpp    TextRows, addRows: a plugin's own per-particle rows in a state, read and written in pieces
 //   errors.hpp      InputError (bad parameters), RunError (a run that cannot go on)
 //   plugin_abi.hpp  the library entry point: RICOCHET_EXTERNAL_PLUGIN(Kind, Class)
 #include "ricochet/block_average.hpp"
@@ -13,5 +14,6 @@
 #include "ricochet/plugin.hpp"
 #include "ricochet/plugin_abi.hpp"
 #include "ricochet/results.hpp"
+#include "ricochet/row_text.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
