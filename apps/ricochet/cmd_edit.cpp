@@ -228,7 +228,8 @@ int edit(const std::vector<std::string>& args) {
     };
 
     checkWritable(output);  // before any work: a missing folder is named at once
-    ptree tree = parseXml(readMaybeCompressed(input), input);
+    LoadedTree loaded = loadTree(input);  // the rows stay in the file until they are read
+    ptree& tree = loaded.tree;
     const auto before = stateFromTree(tree, input);
     if (onlyResetsStatistics(vm)) {
         saveState(*before, output);

@@ -68,7 +68,7 @@ std::string gunzip(const std::string& bytes, const std::string& path) {
 }
 
 /// A stream buffer that gzip-compresses what is written through it into `out`, a chunk at a time, so that a
-/// large text need never exist uncompressed (a state of 10^6 particles is 126 MB of XML, 37 MB compressed).
+/// large text need never exist uncompressed (an init state of 10^6 particles is 126 MB of XML, 37 MB compressed at level 6).
 /// A fixed header (no file name, no time stamp) so equal states give equal files byte for byte. Deflate's output
 /// does not depend on how its input and output are cut into chunks: these are the bytes one deflate call over
 /// the whole text gives, as files were written before (tests/unit/state_file.cpp compares the two).
@@ -76,10 +76,14 @@ std::string gunzip(const std::string& bytes, const std::string& path) {
 using Sink = std::function<void(const char*, std::size_t)>;
 using Producer = std::function<void(const Sink&)>;
 
+/// Deflate's fastest level. A state's text is rows of digits, which the slower levels hardly squeeze further: at
+/// N = 10^6 (226 MB of XML) level 1 took 3.1 s for 70.4 MB, level 6 14.4 s for 61.9 MB (gzip on this machine).
+constexpr int kCompressionLevel = 1;
+
 class GzipBuffer : public std::streambuf {
 public:
     explicit GzipBuffer(Sink sink) : sink_(std::move(sink)) {
-        deflateInit2(&z_, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
+        deflateInit2(&z_, kCompressionLevel, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
         setp(in_, in_ + sizeof in_);
     }
     ~GzipBuffer() override { deflateEnd(&z_); }
@@ -600,18 +604,29 @@ namespace {
 constexpr std::size_t kLongText = std::size_t(1) << 16;
 }  // namespace
 
-std::unique_ptr<System> loadState(const std::string& path, LoadChecks checks) {
+LoadedTree::LoadedTree() = default;
+LoadedTree::LoadedTree(LoadedTree&&) noexcept = default;
+LoadedTree::~LoadedTree() = default;
+
+LoadedTree loadTree(const std::string& path) {
     // The tree is parsed from the file's skeleton: its long texts (the rows: 200 MB and more at N = 10^6) are
     // marks, and are inflated again from the file a piece at a time as the state is built from them. Only the
     // file's compressed bytes and what is built from the rows are in memory at once.
-    detail::DeferredTexts texts;
+    LoadedTree loaded;
+    loaded.texts = std::make_unique<detail::DeferredTexts>();
+    detail::DeferredTexts& texts = *loaded.texts;
     texts.path = path;
     texts.bytes = readFileBytes(path, texts.compressed);
-    const ptree tree = parseXml(detail::skeletonOf(texts, kLongText), path);
-    if (texts.strayMarkLine && tree.get_child_optional("Ricochet"))  // (else the missing root is the better message)
+    loaded.tree = parseXml(detail::skeletonOf(texts, kLongText), path);
+    if (texts.strayMarkLine && loaded.tree.get_child_optional("Ricochet"))  // (else the missing root is the better message)
         throw InputError(path + ": line " + std::to_string(texts.strayMarkLine) + " holds a byte 0x01, which XML does not allow");
-    detail::LoadScope scope(texts);
-    return stateFromTree(tree, path, checks);
+    loaded.scope = std::make_unique<detail::LoadScope>(texts);
+    return loaded;
+}
+
+std::unique_ptr<System> loadState(const std::string& path, LoadChecks checks) {
+    const LoadedTree loaded = loadTree(path);
+    return stateFromTree(loaded.tree, path, checks);
 }
 
 namespace {

@@ -107,11 +107,11 @@ BOOST_AUTO_TEST_CASE(fresh_state_round_trips_byte_for_byte) {
     BOOST_TEST(gz.size() < test::readFile(dir / "a.xml").size());
 }
 
-/// The whole text deflated in one call, with the state file's settings (level 6, gzip wrapper with a fixed
+/// The whole text deflated in one call, with the state file's settings (level 1, gzip wrapper with a fixed
 /// header, 32 KiB window, memLevel 8): how state files were compressed before they were streamed.
 std::string gzipAtOnce(const std::string& text) {
     z_stream z{};
-    deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
+    deflateInit2(&z, 1, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
     std::string out(deflateBound(&z, uLong(text.size())) + 64, '\0');
     z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
     z.avail_in = uInt(text.size());

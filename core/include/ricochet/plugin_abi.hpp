@@ -15,8 +15,9 @@
 #include <vector>
 
 /// Bumped whenever a public header changes in a way that breaks compiled plugins (a class layout, a virtual
-/// function, a signature). Plugins built against another number are refused, not run.
-#define RICOCHET_PLUGIN_ABI_VERSION 5
+/// function, a signature, or what an element's text holds). Plugins built against another number are refused,
+/// not run. 6: a long element text read while a state loads is a mark in the tree (row_text.hpp).
+#define RICOCHET_PLUGIN_ABI_VERSION 6
 
 namespace ricochet {
 

@@ -30,6 +30,23 @@ std::string formatXml(const ptree& tree);
 /// `ricochet check` loads with Structure and then lists every physical problem itself.
 enum class LoadChecks { Structure, Physics };
 
+namespace detail {
+struct DeferredTexts;
+class LoadScope;
+}  // namespace detail
+
+/// A state file's tree with its long texts (the rows) left in the file: the tree holds marks, which
+/// stateFromTree and TextRows read from the file while this lives. At N = 10^6 the rows are 200 MB of text.
+struct LoadedTree {
+    LoadedTree();
+    LoadedTree(LoadedTree&&) noexcept;
+    ~LoadedTree();
+    ptree tree;
+    std::unique_ptr<detail::DeferredTexts> texts;
+    std::unique_ptr<detail::LoadScope> scope;  // last: ends before the texts do
+};
+LoadedTree loadTree(const std::string& path);
+
 std::unique_ptr<System> loadState(const std::string& path, LoadChecks checks = LoadChecks::Physics);
 /// The Physics checks of a load on a loaded state: throws InputError (naming `path`) at the first problem.
 void verifyPhysics(const System& system, const std::string& path);
