@@ -42,7 +42,13 @@ inline void prefetchRecords(const std::uint32_t* entries, std::uint32_t n, const
 class PairLists {
 public:
     /// Room added to every row when one fills up (O(N), rare), and left beyond the longest list by capacityFor.
-    static constexpr std::uint32_t kSpare = 8;
+    /// Small steps: rows are never more than a step longer than the longest list has been. (With 8, lists made
+    /// at a load from a liquid's centres took 4 words more per particle than lists grown in a run, 309 against
+    /// 292 B/particle at N = 10^6.)
+    static constexpr std::uint32_t kSpare = 4;
+    /// Growths that happen in place, in address space reserved up front (untouched until a growth writes it,
+    /// so it costs no memory): a melting lattice's lists grow 5 times at N = 10^6.
+    static constexpr std::uint32_t kReservedGrowths = 8;
     static std::uint32_t capacityFor(std::uint32_t longest) { return (longest + kSpare + 3) & ~3u; }
 
     /// `particles` empty lists in rows of `capacity` words each: the list's length, then room for capacity - 1
@@ -51,9 +57,9 @@ public:
     void reset(std::size_t particles, std::uint32_t capacity) {
         capacity_ = std::max<std::uint32_t>(capacity, 2);
         particles_ = particles;
-        // Room for two growths is reserved: address space only, until a growth writes it (see grow).
+        // Room for kReservedGrowths growths is reserved: address space only, until a growth writes it (see grow).
         rows_.clear();
-        rows_.reserve(particles * (capacity_ + 2 * kSpare));
+        rows_.reserve(particles * (capacity_ + kReservedGrowths * kSpare));
         rows_.assign(particles * capacity_, 0);
     }
     std::uint32_t capacity() const { return capacity_; }
@@ -165,7 +171,7 @@ private:
             return;
         }
         LargeVector<std::uint32_t> rows;
-        rows.reserve(particles_ * (capacity_ + 2 * kSpare));
+        rows.reserve(particles_ * (capacity_ + kReservedGrowths * kSpare));
         rows.resize(particles_ * capacity_);
         for (std::size_t i = 0; i < particles_; ++i)
             std::memcpy(&rows[i * capacity_], &rows_[i * old], (1 + rows_[i * old]) * sizeof(std::uint32_t));

@@ -20,8 +20,8 @@ std::vector<std::uint32_t> contents(const PairLists& lists, std::uint32_t i) {
 BOOST_AUTO_TEST_SUITE(pair_lists)
 
 BOOST_AUTO_TEST_CASE(every_list_survives_each_growth_of_the_rows) {
-    // 3000 lists in rows of 8 words (7 entries); one list is filled to 40 entries, which takes five growths:
-    // two in place (the reserved room), then copies. The other lists, of random lengths, must keep their
+    // 3000 lists in rows of 8 words (7 entries); one list is filled to 40 entries or more, which takes ten
+    // growths: kReservedGrowths in place (the reserved room), then copies. The other lists, of random lengths, must keep their
     // entries in order through each.
     const std::uint32_t n = 3000;
     PairLists lists;
@@ -46,8 +46,11 @@ BOOST_AUTO_TEST_CASE(every_list_survives_each_growth_of_the_rows) {
         ++growths;
         for (std::uint32_t i = 0; i < n; ++i) BOOST_REQUIRE(contents(lists, i) == expected[i]);
     }
-    BOOST_TEST(growths == 5u);
-    BOOST_TEST(lists.capacity() == 8 + 5 * PairLists::kSpare);
+    // Every growth adds kSpare, and the rows are then just long enough: past the reserved room, the rows are
+    // copied into a new array, so both ways of growing are taken here.
+    BOOST_TEST(growths > PairLists::kReservedGrowths);
+    BOOST_TEST(lists.capacity() == 8 + growths * PairLists::kSpare);
+    BOOST_TEST(lists.length(n / 2) + 1 > lists.capacity() - PairLists::kSpare);
     // Removing and re-imaging after the growths work on the moved rows.
     const std::uint32_t j = Candidates::idOf(expected[n / 2][3]);
     lists.replace(n / 2, j, 5);
