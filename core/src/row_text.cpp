@@ -4,6 +4,7 @@
 #include "ricochet/text_util.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -163,9 +164,23 @@ std::string skeletonOf(DeferredTexts& texts, std::size_t threshold) {
     texts.runs.clear();
     texts.strayMarkLine = 0;
     SkeletonBuilder builder(texts, threshold);
-    if (!texts.compressed) {
+    if (!texts.compressed && !texts.bytes.empty()) {
         builder.feed(texts.bytes, 0, nullptr);
         return builder.finish(texts.bytes.size());
+    }
+    if (!texts.compressed) {  // plain XML on disk: read a piece at a time, as its long texts will be again
+        std::ifstream in(texts.path, std::ios::binary);
+        if (!in) throw InputError(texts.path + ": cannot open (" + std::strerror(errno) + ")");
+        std::string piece(kPiece, '\0');
+        std::uint64_t offset = 0;
+        while (in) {
+            in.read(piece.data(), std::streamsize(piece.size()));
+            const std::size_t made = std::size_t(in.gcount());
+            builder.feed(std::string_view(piece.data(), made), offset, nullptr);
+            offset += made;
+        }
+        if (in.bad()) throw InputError(texts.path + ": cannot read (" + std::strerror(errno) + ")");
+        return builder.finish(offset);
     }
     InflateSnapshot z;
     if (inflateInit2(&z.z, 15 + 32) != Z_OK) throw InputError(texts.path + ": cannot initialise zlib");
@@ -199,6 +214,13 @@ LoadScope::LoadScope(const DeferredTexts& texts) : previous_(activeTexts) { acti
 LoadScope::~LoadScope() { activeTexts = previous_; }
 
 RunReader::RunReader(const DeferredTexts& texts, const DeferredRun& run) : texts_(texts), run_(run), left_(run.length) {
+    if (!run.from && texts.bytes.empty()) {
+        file_ = std::make_unique<std::ifstream>(texts.path, std::ios::binary);
+        file_->seekg(std::streamoff(run.start));
+        if (!*file_) throw InputError(texts.path + ": the file changed while it was read");
+        buffer_.resize(kPiece);
+        return;
+    }
     if (!run.from) return;
     if (inflateCopy(&z_, const_cast<z_stream*>(&run.from->z)) != Z_OK) throw InputError(texts.path + ": out of memory while inflating");
     live_ = true;
@@ -212,6 +234,14 @@ RunReader::~RunReader() {
 
 bool RunReader::next(std::string_view& piece) {
     if (left_ == 0) return false;
+    if (file_) {  // plain XML, read again from the file
+        file_->read(buffer_.data(), std::streamsize(std::min<std::uint64_t>(left_, buffer_.size())));
+        const std::size_t n = std::size_t(file_->gcount());
+        if (n == 0) throw InputError(texts_.path + ": the file changed while it was read");
+        piece = std::string_view(buffer_.data(), n);
+        left_ -= n;
+        return true;
+    }
     if (!run_.from) {  // plain XML: the text is in memory
         piece = std::string_view(texts_.bytes).substr(std::size_t(run_.start), std::size_t(run_.length));
         left_ = 0;

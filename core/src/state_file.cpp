@@ -226,12 +226,24 @@ void loadEvents(System& system, const ptree& element, const std::string& where) 
 namespace {
 
 /// The file's bytes as they are on disk, and whether they are gzip-compressed. Throws InputError naming the file.
-std::string readFileBytes(const std::string& path, bool& compressed) {
+/// With `plainFromDisk`, a regular file that is not compressed is only checked, and "" returned: its text is
+/// read from the file again as it is parsed (a pipe's cannot be, and is returned whole).
+std::string readFileBytes(const std::string& path, bool& compressed, bool plainFromDisk = false) {
     struct stat st;
     if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw InputError(path + ": is a directory, not a state file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
     std::string bytes;
+    if (plainFromDisk && S_ISREG(st.st_mode)) {
+        char head[2] = {0, 0};
+        in.read(head, 2);
+        if (in.gcount() == 0) throw InputError(path + ": the file is empty");
+        compressed = in.gcount() == 2 && (unsigned char)head[0] == 0x1f && (unsigned char)head[1] == 0x8b;
+        if (!compressed && endsWith(path, ".gz")) throw InputError(path + ": not a gzip file (name ends in .gz but the data is not compressed)");
+        if (!compressed) return bytes;
+        in.clear();
+        in.seekg(0);
+    }
     if (S_ISREG(st.st_mode)) {  // read in one piece: through a string stream it was two copies of the file at once
         bytes.resize(std::size_t(st.st_size));
         in.read(bytes.data(), std::streamsize(bytes.size()));
@@ -616,7 +628,7 @@ LoadedTree loadTree(const std::string& path) {
     loaded.texts = std::make_unique<detail::DeferredTexts>();
     detail::DeferredTexts& texts = *loaded.texts;
     texts.path = path;
-    texts.bytes = readFileBytes(path, texts.compressed);
+    texts.bytes = readFileBytes(path, texts.compressed, true);
     loaded.tree = parseXml(detail::skeletonOf(texts, kLongText), path);
     if (texts.strayMarkLine && loaded.tree.get_child_optional("Ricochet"))  // (else the missing root is the better message)
         throw InputError(path + ": line " + std::to_string(texts.strayMarkLine) + " holds a byte 0x01, which XML does not allow");

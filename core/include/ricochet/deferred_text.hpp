@@ -6,6 +6,7 @@
 #include <zlib.h>
 
 #include <cstdint>
+#include <fstream>
 #include <functional>
 #include <memory>
 #include <string>
@@ -40,10 +41,11 @@ struct DeferredRun {
     std::uint64_t start = 0, length = 0;
 };
 
-/// What a load keeps of its file while its tree is read: the file's bytes (compressed or not) and its long texts.
+/// What a load keeps of its file while its tree is read: the file's compressed bytes (or, for plain XML, the
+/// file's name: its long texts are read from it again) and where its long texts are.
 struct DeferredTexts {
     std::string path;
-    std::string bytes;  // the file as read: inflated again from snapshots, or sliced if it was plain XML
+    std::string bytes;  // compressed: inflated again from snapshots; plain: the text itself, or empty to read `path`
     bool compressed = false;
     std::vector<DeferredRun> runs;
     std::size_t strayMarkLine = 0;  // the first line with a byte 0x01 of the file's own (0: none)
@@ -51,7 +53,8 @@ struct DeferredTexts {
 
 /// The file's text with each text run longer than `threshold` bytes replaced by a mark (and the line breaks
 /// it held, so that the parser's line numbers stay the file's), and where those runs are. `texts.bytes` and
-/// `texts.compressed` must be set; `texts.runs` is filled. Throws InputError on corrupt or truncated data.
+/// `texts.compressed` must be set (plain XML with no bytes is read from `texts.path` a piece at a time);
+/// `texts.runs` is filled. Throws InputError on corrupt or truncated data or a file that cannot be read.
 std::string skeletonOf(DeferredTexts& texts, std::size_t threshold);
 
 /// The texts TextTokens reads marks from while a state loads (one load at a time per thread).
@@ -83,6 +86,7 @@ private:
     bool live_ = false;
     std::uint64_t skip_ = 0, left_ = 0;
     std::string buffer_;
+    std::unique_ptr<std::ifstream> file_;  // plain XML read from the file
 };
 
 /// Opens mark `k` of the load in progress; throws InputError if there is none (a file that holds a byte 0x01).
