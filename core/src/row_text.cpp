@@ -8,6 +8,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace ricochet {
 
@@ -169,17 +171,18 @@ std::string skeletonOf(DeferredTexts& texts, std::size_t threshold) {
         return builder.finish(texts.bytes.size());
     }
     if (!texts.compressed) {  // plain XML on disk: read a piece at a time, as its long texts will be again
-        std::ifstream in(texts.path, std::ios::binary);
-        if (!in) throw InputError(texts.path + ": cannot open (" + std::strerror(errno) + ")");
+        if (texts.fd < 0) texts.fd = ::open(texts.path.c_str(), O_RDONLY | O_CLOEXEC);
+        if (texts.fd < 0) throw InputError(texts.path + ": cannot open (" + std::strerror(errno) + ")");
         std::string piece(kPiece, '\0');
         std::uint64_t offset = 0;
-        while (in) {
-            in.read(piece.data(), std::streamsize(piece.size()));
-            const std::size_t made = std::size_t(in.gcount());
-            builder.feed(std::string_view(piece.data(), made), offset, nullptr);
-            offset += made;
+        while (true) {
+            const ssize_t made = ::pread(texts.fd, piece.data(), piece.size(), off_t(offset));
+            if (made < 0 && errno == EINTR) continue;
+            if (made < 0) throw InputError(texts.path + ": cannot read (" + std::strerror(errno) + ")");
+            if (made == 0) break;
+            builder.feed(std::string_view(piece.data(), std::size_t(made)), offset, nullptr);
+            offset += std::uint64_t(made);
         }
-        if (in.bad()) throw InputError(texts.path + ": cannot read (" + std::strerror(errno) + ")");
         return builder.finish(offset);
     }
     InflateSnapshot z;
@@ -210,14 +213,16 @@ std::string skeletonOf(DeferredTexts& texts, std::size_t threshold) {
     return builder.finish(offset);
 }
 
+DeferredTexts::~DeferredTexts() {
+    if (fd >= 0) ::close(fd);
+}
+
 LoadScope::LoadScope(const DeferredTexts& texts) : previous_(activeTexts) { activeTexts = &texts; }
 LoadScope::~LoadScope() { activeTexts = previous_; }
 
 RunReader::RunReader(const DeferredTexts& texts, const DeferredRun& run) : texts_(texts), run_(run), left_(run.length) {
     if (!run.from && texts.bytes.empty()) {
-        file_ = std::make_unique<std::ifstream>(texts.path, std::ios::binary);
-        file_->seekg(std::streamoff(run.start));
-        if (!*file_) throw InputError(texts.path + ": the file changed while it was read");
+        at_ = run.start;
         buffer_.resize(kPiece);
         return;
     }
@@ -234,12 +239,16 @@ RunReader::~RunReader() {
 
 bool RunReader::next(std::string_view& piece) {
     if (left_ == 0) return false;
-    if (file_) {  // plain XML, read again from the file
-        file_->read(buffer_.data(), std::streamsize(std::min<std::uint64_t>(left_, buffer_.size())));
-        const std::size_t n = std::size_t(file_->gcount());
+    if (!run_.from && texts_.bytes.empty()) {  // plain XML, read again from the file
+        const std::size_t want = std::size_t(std::min<std::uint64_t>(left_, buffer_.size()));
+        ssize_t n = 0;
+        do n = ::pread(texts_.fd, buffer_.data(), want, off_t(at_));
+        while (n < 0 && errno == EINTR);
+        if (n < 0) throw InputError(texts_.path + ": cannot read (" + std::strerror(errno) + ")");
         if (n == 0) throw InputError(texts_.path + ": the file changed while it was read");
-        piece = std::string_view(buffer_.data(), n);
-        left_ -= n;
+        piece = std::string_view(buffer_.data(), std::size_t(n));
+        at_ += std::uint64_t(n);
+        left_ -= std::uint64_t(n);
         return true;
     }
     if (!run_.from) {  // plain XML: the text is in memory

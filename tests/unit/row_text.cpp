@@ -141,6 +141,26 @@ BOOST_AUTO_TEST_CASE(a_loaded_state_is_the_state_its_whole_text_gives) {
     }
 }
 
+BOOST_AUTO_TEST_CASE(a_plain_file_replaced_while_it_loads_is_read_as_it_was) {
+    // A plain XML state is read twice, skeleton then rows, from one open file: a save renamed over its name
+    // in between (every save renames) must not mix the new file's rows into the old file's tree.
+    Dir dir;
+    auto first = test::lattice(8, 8, 8, 0.5, 1.0, 1), second = test::lattice(8, 8, 8, 0.5, 1.0, 2);
+    saveState(*first, dir / "a.xml");
+    const std::string before = test::readFile(dir / "a.xml");
+    detail::DeferredTexts texts;
+    texts.path = dir / "a.xml";
+    const std::string skeleton = detail::skeletonOf(texts, 4096);
+    BOOST_REQUIRE(texts.runs.size() == 2u);  // the generator state and the particle rows
+    saveState(*second, dir / "a.xml");
+    BOOST_REQUIRE(test::readFile(dir / "a.xml") != before);
+    const ptree tree = parseXml(skeleton, texts.path);
+    detail::LoadScope scope(texts);
+    const ptree& particles = tree.get_child("Ricochet.Particles");
+    const std::size_t open = before.find('>', before.find("<Particles")) + 1;
+    BOOST_TEST((tokensRead(particles) == tokensOf(before.substr(open, before.find("</Particles>") - open))));
+}
+
 BOOST_AUTO_TEST_CASE(a_bad_row_in_a_long_text_is_named_as_in_a_short_one) {
     Dir dir;
     auto sys = test::lattice(8, 8, 8, 0.5, 1.0, 2);

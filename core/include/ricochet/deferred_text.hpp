@@ -6,7 +6,6 @@
 #include <zlib.h>
 
 #include <cstdint>
-#include <fstream>
 #include <functional>
 #include <memory>
 #include <string>
@@ -44,9 +43,16 @@ struct DeferredRun {
 /// What a load keeps of its file while its tree is read: the file's compressed bytes (or, for plain XML, the
 /// file's name: its long texts are read from it again) and where its long texts are.
 struct DeferredTexts {
+    DeferredTexts() = default;
+    DeferredTexts(const DeferredTexts&) = delete;
+    DeferredTexts& operator=(const DeferredTexts&) = delete;
+    ~DeferredTexts();
     std::string path;
     std::string bytes;  // compressed: inflated again from snapshots; plain: the text itself, or empty to read `path`
     bool compressed = false;
+    /// Plain XML read from disk: the file, open for the whole load, so that both readings are of one file even
+    /// if another is renamed over its name meanwhile (as every save does).
+    int fd = -1;
     std::vector<DeferredRun> runs;
     std::size_t strayMarkLine = 0;  // the first line with a byte 0x01 of the file's own (0: none)
 };
@@ -86,7 +92,7 @@ private:
     bool live_ = false;
     std::uint64_t skip_ = 0, left_ = 0;
     std::string buffer_;
-    std::unique_ptr<std::ifstream> file_;  // plain XML read from the file
+    std::uint64_t at_ = 0;  // plain XML read from the file: where the next piece starts
 };
 
 /// Opens mark `k` of the load in progress; throws InputError if there is none (a file that holds a byte 0x01).
