@@ -42,6 +42,13 @@ std::string gzipText(const std::string& text) {
     return out;
 }
 
+/// The plain XML of a fresh lattice state of 4 cells^3 particles, saved as dir/name.
+std::string savedLattice(const Dir& dir, const std::string& name, int cells, std::uint64_t seed) {
+    auto sys = test::lattice(cells, cells, cells, 0.5, 1.0, seed);
+    saveState(*sys, dir / name);
+    return test::readFile(dir / name);
+}
+
 std::vector<std::string> tokensOf(const std::string& text) {
     std::vector<std::string> out;
     std::size_t k = 0;
@@ -163,9 +170,7 @@ BOOST_AUTO_TEST_CASE(a_plain_file_replaced_while_it_loads_is_read_as_it_was) {
 
 BOOST_AUTO_TEST_CASE(a_bad_row_in_a_long_text_is_named_as_in_a_short_one) {
     Dir dir;
-    auto sys = test::lattice(8, 8, 8, 0.5, 1.0, 2);
-    saveState(*sys, dir / "good.xml");
-    std::string xml = test::readFile(dir / "good.xml");
+    std::string xml = savedLattice(dir, "good.xml", 8, 2);
     const std::size_t row = xml.find("\n700 0 ");
     BOOST_REQUIRE(row != std::string::npos);
     const std::size_t z = xml.find(' ', xml.find(' ', xml.find(' ', row + 5) + 1) + 1);  // before column z
@@ -181,9 +186,7 @@ BOOST_AUTO_TEST_CASE(a_bad_row_in_a_long_text_is_named_as_in_a_short_one) {
 
 BOOST_AUTO_TEST_CASE(a_byte_that_would_read_as_a_mark_is_refused_with_its_line) {
     Dir dir;
-    auto sys = test::lattice(2, 2, 2, 0.5, 1.0, 2);
-    saveState(*sys, dir / "good.xml");
-    std::string xml = test::readFile(dir / "good.xml");
+    std::string xml = savedLattice(dir, "good.xml", 2, 2);
     const std::size_t at = xml.find("<Particles");
     xml.insert(xml.find('\n', at) + 1, "\x01rows:0\x01 ");
     const long line = long(std::count(xml.begin(), xml.begin() + long(at), '\n')) + 2;
