@@ -456,13 +456,13 @@ std::string elementText(const ptree& element) {
     return out;
 }
 
-void addRows(ptree& parent, const std::string& name, std::size_t count, std::function<void(std::size_t, std::string&)> row) {
+ptree& addRows(ptree& parent, const std::string& name, std::size_t count, std::function<void(std::size_t, std::string&)> row) {
     ptree& element = parent.add(name, "");
-    if (detail::DeferredRows* deferred = detail::activeDeferredRows()) {
+    if (detail::DeferredRows* deferred = detail::activeDeferredRows())
         element.data() = deferred->add([count, row = std::move(row)](const detail::Emit& emit) { detail::emitRows(count, row, emit); });
-        return;
-    }
-    detail::emitRows(count, row, [&element](const std::string& text) { element.data() += text; });
+    else
+        detail::emitRows(count, row, [&element](const std::string& text) { element.data() += text; });
+    return element;
 }
 
 }  // namespace ricochet

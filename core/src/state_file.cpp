@@ -67,11 +67,6 @@ std::string gunzip(const std::string& bytes, const std::string& path) {
     return out;
 }
 
-/// A stream buffer that gzip-compresses what is written through it into `out`, a chunk at a time, so that a
-/// large text need never exist uncompressed (an init state of 10^6 particles is 126 MB of XML, 37 MB compressed at level 6).
-/// A fixed header (no file name, no time stamp) so equal states give equal files byte for byte. Deflate's output
-/// does not depend on how its input and output are cut into chunks: these are the bytes one deflate call over
-/// the whole text gives, as files were written before (tests/unit/state_file.cpp compares the two).
 /// Where a file's bytes go, a piece at a time, and what produces them.
 using Sink = std::function<void(const char*, std::size_t)>;
 using Producer = std::function<void(const Sink&)>;
@@ -80,6 +75,12 @@ using Producer = std::function<void(const Sink&)>;
 /// N = 10^6 (226 MB of XML) level 1 took 3.1 s for 70.4 MB, level 6 14.4 s for 61.9 MB (gzip on this machine).
 constexpr int kCompressionLevel = 1;
 
+/// A stream buffer that gzip-compresses what is written through it into `sink`, 64 KiB at a time, so that a
+/// large text need never exist uncompressed, nor its compressed bytes as a whole (a run's state of 10^6
+/// particles is 226 MB of XML, 70 MB compressed). A fixed header (no file name, no time stamp) so equal states
+/// give equal files byte for byte. Deflate's output does not depend on how its input and output are cut into
+/// chunks: these are the bytes one deflate call over the whole text gives (tests/unit/state_file.cpp compares
+/// the two).
 class GzipBuffer : public std::streambuf {
 public:
     explicit GzipBuffer(Sink sink) : sink_(std::move(sink)) {
@@ -121,14 +122,6 @@ private:
     char in_[1 << 16];
     char out_[1 << 16];
 };
-
-std::string gzip(const std::string& bytes) {
-    std::string out;
-    GzipBuffer buffer([&out](const char* data, std::size_t n) { out.append(data, n); });
-    buffer.sputn(bytes.data(), std::streamsize(bytes.size()));
-    buffer.finish();
-    return out;
-}
 
 std::string attribute(const ptree& element, const std::string& name, const std::string& where) {
     auto v = element.get_optional<std::string>("<xmlattr>." + name);
@@ -657,22 +650,25 @@ void savePlugin(ptree& parent, const std::string& tag, const P& plugin) {
 using detail::DeferredRows;
 using detail::Emit;
 
-void emitParticleRows(const System& sys, const Emit& emit) {
-    detail::emitRows(sys.size(), [&sys](std::size_t i, std::string& out) {
+void addParticleRows(ptree& root, const System& sys) {
+    ptree& particles = addRows(root, "Particles", sys.size(), [&sys](std::size_t i, std::string& out) {  // 100 MB at N = 10^6
         const Particle& p = sys.particles[i];
         out += std::to_string(i) + ' ' + std::to_string(p.species);
         for (int a = 0; a < 3; ++a) out += ' ' + formatDouble(p.r[a]);
         for (int a = 0; a < 3; ++a) out += ' ' + formatDouble(p.v[a]);
         out += ' ' + formatDouble(p.t) + ' ' + std::to_string(p.count) + '\n';
-    }, emit);
+    });
+    particles.put("<xmlattr>.count", sys.size());
+    particles.put("<xmlattr>.columns", join(kParticleColumns, " "));
 }
 
-void emitEventRows(const System& sys, const Emit& emit) {
-    detail::emitRows(sys.pendingEvents.size(), [&sys](std::size_t i, std::string& out) {
+void addEventRows(ptree& root, const System& sys) {
+    ptree& events = addRows(root, "Events", sys.pendingEvents.size(), [&sys](std::size_t i, std::string& out) {
         const PendingEvent& e = sys.pendingEvents[i];
         out += std::to_string(i) + ' ' + (e.kind == PendingEvent::None ? std::string("inf") : formatDouble(e.time)) + ' ' +
                std::to_string(int(e.kind)) + ' ' + std::to_string(e.partner) + ' ' + std::to_string(e.partnerCount) + '\n';
-    }, emit);
+    });
+    events.put("<xmlattr>.columns", join(kEventColumns, " "));
 }
 
 /// A stream buffer in front of `out` that passes bytes on, except that it replaces the placeholders of `rows`
@@ -725,21 +721,9 @@ private:
     std::string mark_;
 };
 
-std::string collect(const std::function<void(const Emit&)>& rows) {
-    std::string out;
-    rows([&](const std::string& text) { out += text; });
-    return out;
-}
-
-/// stateToTree, the particle and event rows deferred to `deferred` if given.
-ptree stateTree(const System& sys, DeferredRows* deferred);
-
 }  // namespace
 
-ptree stateToTree(const System& sys) { return stateTree(sys, nullptr); }
-
-namespace {
-ptree stateTree(const System& sys, DeferredRows* deferred) {
+ptree stateToTree(const System& sys) {
     ptree tree;
     ptree& root = tree.add("Ricochet", "");
     root.put("<xmlattr>.version", kFormatVersion);
@@ -775,19 +759,10 @@ ptree stateTree(const System& sys, DeferredRows* deferred) {
     ptree& outputs = root.add("Outputs", "");
     for (const auto& o : sys.outputs) savePlugin(outputs, "Output", *o);
 
-    auto rows = [&](DeferredRows::Writer writer) { return deferred ? deferred->add(std::move(writer)) : collect(writer); };
-    ptree& particles = root.add_child("Particles", ptree());
-    particles.data() = rows([&sys](const Emit& emit) { emitParticleRows(sys, emit); });  // 100 MB at N = 10^6
-    particles.put("<xmlattr>.count", sys.size());
-    particles.put("<xmlattr>.columns", join(kParticleColumns, " "));
-    if (!sys.pendingEvents.empty()) {
-        ptree& events = root.add_child("Events", ptree());
-        events.data() = rows([&sys](const Emit& emit) { emitEventRows(sys, emit); });
-        events.put("<xmlattr>.columns", join(kEventColumns, " "));
-    }
+    addParticleRows(root, sys);
+    if (!sys.pendingEvents.empty()) addEventRows(root, sys);
     return tree;
 }
-}  // namespace
 
 void saveState(const System& system, const std::string& path) {
     if (!endsWith(path, ".gz")) return writeAtomically(path, formatXml(stateToTree(system)));
@@ -795,8 +770,8 @@ void saveState(const System& system, const std::string& path) {
     // bytes exist as a whole.
     writeProducedAtomically({{path, [&system](const Sink& sink) {
         DeferredRows rows;
-        detail::SaveScope scope(rows);  // plugins' addRows defer their rows to it as well
-        const ptree tree = stateTree(system, &rows);
+        detail::SaveScope scope(rows);  // every addRows defers its rows to it
+        const ptree tree = stateToTree(system);
         GzipBuffer buffer(sink);
         RowFilter filter(buffer, rows);
         std::ostream out(&filter);

@@ -77,6 +77,7 @@ std::string elementText(const ptree& element);
 /// Adds <name> to `parent` with "\n" and then row(i, text) appended for each i < count. While a compressed state
 /// is being saved the rows are written into the compressor a piece at a time (the tree holds a mark), so `row`
 /// must stay callable until the save is done: saveState calls it then.
-void addRows(ptree& parent, const std::string& name, std::size_t count, std::function<void(std::size_t, std::string&)> row);
+/// Returns the new element (for its attributes).
+ptree& addRows(ptree& parent, const std::string& name, std::size_t count, std::function<void(std::size_t, std::string&)> row);
 
 }  // namespace ricochet
