@@ -65,9 +65,9 @@ void Scheduler::tuneQueue(double shift) {
         const double front = ahead[k - 1];
         if (front > 0 && std::isfinite(front)) width = front / double(k);
     }
-    // A window of N/4 buckets holds the next ~N/4 events, the rest wait in the overflow list. Where the
+    // A window of N/4 buckets holds the next ~N/4 events, the rest wait in the overflow. Where the
     // window was 2N buckets, nearly every new event went to a bucket at random in an array of 8 MB at
-    // N = 10^6, a cache miss; now most go to the overflow's head, and the window is re-spread every ~N/4
+    // N = 10^6, a cache miss; now most go to the overflow (a mark in the node), and the window is re-spread every ~N/4
     // events by reading the nodes in order. +10 % at 10^6 and +7 % at 32 000 against 2N (N/8: about the same,
     // N/2: 2 % less, N/16: 10 % less at 10^6).
     queue_.shiftAndRespread(shift, sys_.now, width, std::max<std::uint32_t>(n / 4, 1));

@@ -1,6 +1,6 @@
 #pragma once
 // Calendar queue with one entry per particle (after G. Paul, J. Comput. Phys. 221, 615 (2007)): an array
-// of time buckets over a moving window plus an overflow list. Insert, update and erase are O(1); popping
+// of time buckets over a moving window plus an overflow (entries beyond it, marked, not linked). Insert, update and erase are O(1); popping
 // scans the current bucket, which holds O(1) entries when the bucket width is tuned to the event rate.
 //
 // Order is exact and independent of the tuning: entries are popped by (time, id), because the bucket index
@@ -85,7 +85,7 @@ public:
     /// should be in the cache already (prefetchNode).
     void prefetchUnlink(std::uint32_t id) const {
         const Node& node = nodes_[id];
-        if (node.prev == kAbsent) return;
+        if (node.prev == kAbsent || node.prev == kOverflow) return;
         if (node.prev != kNone) __builtin_prefetch(&nodes_[node.prev]);
         else __builtin_prefetch(&head_[bucketOf(node.key)]);
         if (node.next != kNone) __builtin_prefetch(&nodes_[node.next]);
@@ -96,6 +96,11 @@ public:
 private:
     static constexpr std::int32_t kNone = -1;
     static constexpr std::int32_t kAbsent = -2;  ///< the prev of an id not in the queue
+    /// The prev of an id in the overflow, which is not a list: an entry beyond the window is only marked, so
+    /// that queueing it or taking it out touches its node alone (a list's neighbours were two random lines per
+    /// update at N = 10^6). The entries are found by a pass over the nodes when the window moves on, as
+    /// before: that pass read them in id order rather than along the list anyway.
+    static constexpr std::int32_t kOverflow = -3;
     void move(std::uint32_t id, double time);
     /// An empty window of `buckets` buckets of `width` from `start` (the nodes are left as they are).
     void startWindow(double start, double width, std::uint32_t buckets);
@@ -121,13 +126,13 @@ private:
     static constexpr std::size_t kNodeBytes = std::is_empty_v<Payload> ? 16 : std::bit_ceil(16 + sizeof(Payload));
     struct alignas(kNodeBytes) Node {
         double key;
-        std::int32_t next, prev;  ///< prev: kAbsent if the id is not queued
+        std::int32_t next, prev;  ///< prev: kAbsent if the id is not queued, kOverflow if beyond the window
         [[no_unique_address]] Payload payload;
     };
     static_assert(sizeof(Node) == kNodeBytes && kNodeBytes <= 64, "a node fills a power-of-two part of a cache line");
     bool queued(std::uint32_t id) const { return nodes_[id].prev != kAbsent; }
     LargeVector<Node> nodes_;  // both in huge pages once large: touched at random
-    LargeVector<std::int32_t> head_;    ///< nBuckets_ + 1 lists; the last is the overflow
+    LargeVector<std::int32_t> head_;    ///< nBuckets_ lists (and one more, always empty: the overflow is no list)
     double start_ = 0, width_ = 1, invWidth_ = 1;
     std::uint32_t nBuckets_ = 1, current_ = 0, count_ = 0;
     std::int32_t cachedTop_ = kNone;
@@ -183,6 +188,10 @@ std::uint32_t EventQueue<Payload>::bucketOf(double time) const {
 
 template <class Payload>
 void EventQueue<Payload>::link(std::uint32_t id, std::uint32_t b) {
+    if (b == nBuckets_) {
+        nodes_[id].prev = kOverflow;
+        return;
+    }
     if (b == current_ && currentSorted_) {  // keep the sorted current bucket sorted
         std::int32_t before = kNone, after = head_[b];
         while (after != kNone && this->before(std::uint32_t(after), id))
@@ -204,6 +213,10 @@ void EventQueue<Payload>::link(std::uint32_t id, std::uint32_t b) {
 template <class Payload>
 void EventQueue<Payload>::unlink(std::uint32_t id) {
     Node& node = nodes_[id];
+    if (node.prev == kOverflow) {
+        node.prev = kAbsent;
+        return;
+    }
     if (node.prev != kNone) nodes_[node.prev].next = node.next;
     else head_[bucketOf(node.key)] = node.next;
     if (node.next != kNone) nodes_[node.next].prev = node.prev;
@@ -235,9 +248,9 @@ void EventQueue<Payload>::erase(std::uint32_t id) {
 
 template <class Payload>
 void EventQueue<Payload>::advanceWindow() {
-    // Everything left is in the overflow list (every bucket of the window is empty): start a new window at its
-    // earliest entry and spread it out. The nodes are read in id order, not along the list: each step along
-    // a list of all N entries waits for the one before (3 % of the run time at N = 32 000).
+    // Everything left is in the overflow (every bucket of the window is empty): start a new window at its
+    // earliest entry and spread it out. The nodes are read in id order (when the overflow was a list, a walk
+    // along it waited at each step for the one before: 3 % of the run time at N = 32 000).
     respread(width_);
 }
 
@@ -256,9 +269,9 @@ std::uint32_t EventQueue<Payload>::top() {
         if (head_[0] == kNone) {
             // Only entries at +infinity remain (e.g. velocity-only scenes): cached like any top; update()
             // drops the cache as soon as a finite entry arrives.
-            std::int32_t best = head_[nBuckets_];
-            for (std::int32_t k = nodes_[best].next; k != kNone; k = nodes_[k].next)
-                if (before(std::uint32_t(k), std::uint32_t(best))) best = k;
+            std::int32_t best = kNone;
+            for (std::uint32_t k = 0; k < nodes_.size(); ++k)
+                if (nodes_[k].prev == kOverflow && (best == kNone || before(k, std::uint32_t(best)))) best = std::int32_t(k);
             cachedTop_ = best;
             return std::uint32_t(best);
         }
@@ -355,6 +368,10 @@ void EventQueue<Payload>::relinkAll() {
         Node& node = nodes_[id];
         if (node.prev == kAbsent) continue;
         const std::uint32_t b = bucketOf(node.key);
+        if (b == nBuckets_) {
+            node.prev = kOverflow;
+            continue;
+        }
         const std::int32_t head = head_[b];
         node.prev = kNone;
         node.next = head;
