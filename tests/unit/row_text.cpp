@@ -11,6 +11,7 @@
 #include <boost/test/unit_test.hpp>
 #include <zlib.h>
 #include "expect_error.hpp"
+#include "gzip_at_once.hpp"
 
 #include <filesystem>
 #include <random>
@@ -27,20 +28,6 @@ struct Dir {
     ~Dir() { fs::remove_all(path); }
     std::string operator/(const std::string& name) const { return path + "/" + name; }
 };
-
-std::string gzipText(const std::string& text) {
-    z_stream z{};
-    deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
-    std::string out(deflateBound(&z, uLong(text.size())) + 64, '\0');
-    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
-    z.avail_in = uInt(text.size());
-    z.next_out = reinterpret_cast<Bytef*>(out.data());
-    z.avail_out = uInt(out.size());
-    deflate(&z, Z_FINISH);
-    out.resize(z.total_out);
-    deflateEnd(&z);
-    return out;
-}
 
 /// The plain XML of a fresh lattice state of 4 cells^3 particles, saved as dir/name.
 std::string savedLattice(const Dir& dir, const std::string& name, int cells, std::uint64_t seed) {
@@ -96,7 +83,7 @@ BOOST_AUTO_TEST_CASE(a_skeleton_parses_to_the_files_tree_with_its_long_texts_rea
     for (const bool compressed : {false, true}) {
         detail::DeferredTexts texts;
         texts.path = compressed ? "tricky.xml.gz" : "tricky.xml";
-        texts.bytes = compressed ? gzipText(xml) : xml;
+        texts.bytes = compressed ? test::gzipAtOnce(xml) : xml;
         texts.compressed = compressed;
         const std::string skeleton = detail::skeletonOf(texts, 4096);
         BOOST_TEST(texts.runs.size() == 2u);
@@ -176,7 +163,7 @@ BOOST_AUTO_TEST_CASE(a_bad_row_in_a_long_text_is_named_as_in_a_short_one) {
     const std::size_t z = xml.find(' ', xml.find(' ', xml.find(' ', row + 5) + 1) + 1);  // before column z
     xml.replace(z + 1, xml.find(' ', z + 1) - z - 1, "north");
     for (const std::string name : {"bad.xml", "bad.xml.gz"}) {
-        test::writeFile(dir / name, name == "bad.xml" ? xml : gzipText(xml));
+        test::writeFile(dir / name, name == "bad.xml" ? xml : test::gzipAtOnce(xml));
         const std::string m = test::inputErrorOf([&] { loadState(dir / name); });
         BOOST_TEST(test::contains(m, dir / name), m);
         BOOST_TEST(test::contains(m, "particle 700, column z"), m);

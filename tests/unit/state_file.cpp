@@ -9,6 +9,7 @@
 #include <boost/test/unit_test.hpp>
 #include <zlib.h>
 #include "expect_error.hpp"
+#include "gzip_at_once.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -24,6 +25,7 @@ namespace {
 using test::inputErrorOf;
 
 using test::contains;
+using test::gzipAtOnce;
 
 /// The load of `path` is refused with a message naming the file (and each of `words`).
 void expectRefused(const std::string& path, const std::vector<std::string>& words = {}) {
@@ -105,22 +107,6 @@ BOOST_AUTO_TEST_CASE(fresh_state_round_trips_byte_for_byte) {
     BOOST_TEST(((unsigned char)gz[0] == 0x1f && (unsigned char)gz[1] == 0x8b));
     BOOST_TEST(readMaybeCompressed(dir / "a.xml.gz") == test::readFile(dir / "a.xml"));
     BOOST_TEST(gz.size() < test::readFile(dir / "a.xml").size());
-}
-
-/// The whole text deflated in one call, with the state file's settings (level 1, gzip wrapper with a fixed
-/// header, 32 KiB window, memLevel 8): how state files were compressed before they were streamed.
-std::string gzipAtOnce(const std::string& text) {
-    z_stream z{};
-    deflateInit2(&z, 1, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
-    std::string out(deflateBound(&z, uLong(text.size())) + 64, '\0');
-    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
-    z.avail_in = uInt(text.size());
-    z.next_out = reinterpret_cast<Bytef*>(out.data());
-    z.avail_out = uInt(out.size());
-    BOOST_REQUIRE(deflate(&z, Z_FINISH) == Z_STREAM_END);
-    out.resize(z.total_out);
-    deflateEnd(&z);
-    return out;
 }
 
 BOOST_AUTO_TEST_CASE(a_state_compressed_as_it_is_formatted_equals_its_xml_compressed_at_once) {
