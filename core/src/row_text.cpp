@@ -42,7 +42,7 @@ public:
 
     void feed(std::string_view piece, std::uint64_t offset, const std::shared_ptr<const InflateSnapshot>& from) {
         std::size_t k = 0;
-        if (inText_ && !runFromSet_) runFrom_ = from, runFromSet_ = true;
+        if (inText_ && !runFrom_) runFrom_ = from;  // a run from the start of the text (null for plain XML: no copy needed)
         while (k < piece.size()) {
             if (inText_) {
                 const char* lt = static_cast<const char*>(std::memchr(piece.data() + k, '<', piece.size() - k));
@@ -56,7 +56,7 @@ public:
             if (markup(c)) {
                 inText_ = true;
                 runStart_ = offset + k;
-                runFrom_ = from, runFromSet_ = true;
+                runFrom_ = from;
             }
         }
     }
@@ -94,7 +94,6 @@ private:
         }
         pending_.clear();
         runFrom_.reset();
-        runFromSet_ = false;
     }
 
     /// Copies one byte of markup ('<' first); true if it ends the markup.
@@ -152,8 +151,7 @@ private:
     bool deferring_ = false;
     std::size_t newlines_ = 0;
     std::uint64_t runStart_ = 0;
-    std::shared_ptr<const InflateSnapshot> runFrom_;
-    bool runFromSet_ = false;
+    std::shared_ptr<const InflateSnapshot> runFrom_;  // the inflater copy the run is read again from
 };
 
 [[noreturn]] void corrupt(const std::string& path, z_stream& z, int rc) {
