@@ -16,6 +16,7 @@
 #endif
 
 #include "ricochet/errors.hpp"
+#include "ricochet/plugin.hpp"
 
 #include <cstdlib>
 #include <cstring>
@@ -54,6 +55,21 @@ inline SimdLevel simdLevel(bool wanted = true) {
 inline const char* simdLevelName(SimdLevel level) {
     return level == SimdLevel::Avx512 ? "avx512" : level == SimdLevel::Avx2 ? "avx2" : "off";
 }
+
+/// Image code -> its offsets (nx, ny, nz) as doubles, for the vector loops that look them up per lane: a lane's
+/// shift is then nx * L_x exactly as the scalar loops' `nx * L.x()`, and +0 for the primary image.
+struct ImageShifts {
+    double nx[128], ny[128], nz[128];
+};
+inline constexpr ImageShifts kImageShifts = [] {
+    ImageShifts s{};
+    for (int code = 0; code < 75; ++code) {
+        s.nx[code] = ImageCode::nx(std::uint8_t(code));
+        s.ny[code] = ImageCode::ny(std::uint8_t(code));
+        s.nz[code] = ImageCode::nz(std::uint8_t(code));
+    }
+    return s;
+}();
 
 /// Kept for the lists' find(), which is not worth a narrower path.
 inline bool processorHasAvx512() { return processorSimdLevel() == SimdLevel::Avx512; }

@@ -337,7 +337,7 @@ private:
         const __m512d minusTwo = _mm512_set1_pd(-2.0), margin = _mm512_set1_pd(1 + 1e-12);
         const __m256i imageMask = _mm256_set1_epi32(int(Candidates::kImageMask));
         const __m256i primary = _mm256_set1_epi32(ImageCode::kPrimary);
-        const ImageShifts& shifts = imageShifts();
+        const ImageShifts& shifts = kImageShifts;
         PairEvent best{c.horizon, UINT32_MAX};
         alignas(32) std::uint32_t partners[8];
         const std::uint32_t n = std::uint32_t(c.size());
@@ -440,7 +440,7 @@ private:
         const double speedI2 = (pi.v.x() * pi.v.x() + pi.v.y() * pi.v.y()) + pi.v.z() * pi.v.z();
         const __m256d resolution = _mm256_set1_pd(kResolution * kResolution);
         const __m256d minusTwo = _mm256_set1_pd(-2.0), margin = _mm256_set1_pd(1 + 1e-12);
-        const ImageShifts& shifts = imageShifts();
+        const ImageShifts& shifts = kImageShifts;
         PairEvent best{c.horizon, UINT32_MAX};
         const std::uint32_t n = std::uint32_t(c.size());
         for (std::uint32_t k = 0; k < n; k += 4) {
@@ -560,22 +560,6 @@ private:
         return _mm256_load_pd(reinterpret_cast<const double*>(table[bits & 15]));
     }
 
-    /// Image code -> (nx, ny, nz) as doubles, for gathering.
-    struct ImageShifts {
-        double nx[128], ny[128], nz[128];
-    };
-    static const ImageShifts& imageShifts() {
-        static const ImageShifts table = [] {
-            ImageShifts s{};
-            for (int code = 0; code < 75; ++code) {
-                s.nx[code] = ImageCode::nx(std::uint8_t(code));
-                s.ny[code] = ImageCode::ny(std::uint8_t(code));
-                s.nz[code] = ImageCode::nz(std::uint8_t(code));
-            }
-            return s;
-        }();
-        return table;
-    }
 #endif
 
     System& sys_;

@@ -43,14 +43,16 @@ public:
                          "the sliding boundary rebuilds its list (wider: fewer rebuilds, longer lists there)",
                          2, 64)
                 .boolean("simd", "true",
-                         "scan centres 8 at a time with AVX-512 where the processor has it when a list is rebuilt "
-                         "(false: one at a time); both make the same lists");
+                         "scan centres 8 at a time with AVX-512, or 4 with AVX2, where the processor has it when a list "
+                         "is rebuilt (false: one at a time); all make the same lists");
         return schema;
     }
 
     NeighbourList(const Config& config, System& system)
         : sys_(system), shell_(config.real("shell")), windowCells_(int(config.integer("window"))),
-          simd_(config.boolean("simd")), simdLevel_(simdLevel(simd_)) {}
+          simd_(config.boolean("simd")), simdLevel_(simdLevel(simd_)) {
+        lists_.searchWithVectors(simdLevel_ >= SimdLevel::Avx2);
+    }
 
     const PluginSchema& schema() const override { return describe(); }
     void save(ConfigWriter& out) const override {
@@ -344,34 +346,107 @@ private:
         }
         const Vec3* centres = centre_.data();
         std::uint32_t ends[27];
-        // Scratch for 27 full cells, so the passes below write through plain pointers (a push_back checked the
-        // capacity at every id), and the list is counted in a register and stored once (an append per centre
-        // read and wrote the length in memory, and checked for a full row).
-        const std::size_t room = 27 * std::size_t(grid_.capacity());
+        // Scratch for 27 full cells (and a vector's tail), so the passes below write through plain pointers (a
+        // push_back checked the capacity at every id), and the list is counted in a register and stored once (an
+        // append per centre read and wrote the length in memory, and checked for a full row).
+        const std::size_t room = 27 * std::size_t(grid_.capacity()) + 4;
         if (nearby_.size() < room) nearby_.resize(room), kept_.resize(room);
-        std::uint32_t* ids = nearby_.data();
+        std::uint32_t* entries = nearby_.data();  // packed: id and image, as the list will hold them
         std::uint32_t found = 0;
         for (int c = 0; c < cells; ++c) {
             const std::uint32_t* block = blocks[c];
             for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
                 __builtin_prefetch(centres + block[s]);
-                ids[found++] = block[s];
+                entries[found++] = Candidates::pack(block[s], images[c]);
             }
             ends[c] = found;
         }
+#ifdef RICOCHET_AVX2
+        if (simdLevel_ == SimdLevel::Avx2) return lists_.assign(i, kept_.data(), keepWithinCutoffAvx2(i, entries, found));
+#endif
         const Vec3& L = sys_.boundary->length();
         std::uint32_t* kept = kept_.data();
         std::uint32_t listed = 0;
         for (std::uint32_t c = 0, s = 0; c < std::uint32_t(cells); ++c) {
             const int nx = ImageCode::nx(images[c]), ny = ImageCode::ny(images[c]), nz = ImageCode::nz(images[c]);
             for (; s < ends[c]; ++s) {
-                const std::uint32_t j = ids[s];
-                kept[listed] = Candidates::pack(j, images[c]);  // written either way, counted if within the cutoff
+                const std::uint32_t j = Candidates::idOf(entries[s]);
+                kept[listed] = entries[s];  // written either way, counted if within the cutoff
                 listed += (j != i) & (squaredNorm(separation(ci, centres[j], nx, ny, nz, L)) < cutoff2_);
             }
         }
         lists_.assign(i, kept, listed);
     }
+
+#ifdef RICOCHET_AVX2
+    /// The last pass of appendNearbyCentres, 4 centres at a time in one run over all the cells (the scalar
+    /// pass's loop per cell ended unpredictably after 0-8 centres: 20 mispredicted branches per rebuild): the
+    /// same differences, image shifts (subtracting +0 where the scalar pass subtracts nothing) and sums, so the
+    /// same entries are kept, in the same order, into kept_. Returns how many.
+    RICOCHET_AVX2_TARGET std::uint32_t keepWithinCutoffAvx2(std::uint32_t i, std::uint32_t* entries, std::uint32_t found) {
+        // Left-packing controls: for each 4-bit mask, the bytes of the kept 32-bit lanes moved to the front.
+        alignas(16) static constexpr auto kLeftPack = [] {
+            struct Table { std::uint8_t bytes[16][16]; } t{};
+            for (int m = 0; m < 16; ++m) {
+                int out = 0;
+                for (int lane = 0; lane < 4; ++lane)
+                    if (m & (1 << lane)) {
+                        for (int b = 0; b < 4; ++b) t.bytes[m][4 * out + b] = std::uint8_t(4 * lane + b);
+                        ++out;
+                    }
+                for (int b = 4 * out; b < 16; ++b) t.bytes[m][b] = 0x80;
+            }
+            return t;
+        }();
+        const Vec3& ci = centre_[i];
+        const Vec3& L = sys_.boundary->length();
+        const double* base = centre_.data()->data();
+        const std::uint32_t padding = Candidates::pack(i, ImageCode::kPrimary);  // i itself: never kept
+        for (std::uint32_t s = 0; s < 4; ++s) entries[found + s] = padding;
+        const __m256d cx = _mm256_set1_pd(ci.x()), cy = _mm256_set1_pd(ci.y()), cz = _mm256_set1_pd(ci.z());
+        const __m256d Lx = _mm256_set1_pd(L.x()), Ly = _mm256_set1_pd(L.y()), Lz = _mm256_set1_pd(L.z());
+        const __m256d cutoff2 = _mm256_set1_pd(cutoff2_);
+        const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);
+        const __m128i self = _mm_set1_epi32(int(i)), imageMask = _mm_set1_epi32(int(Candidates::kImageMask)),
+                      primary = _mm_set1_epi32(ImageCode::kPrimary);
+        std::uint32_t* kept = kept_.data();
+        std::uint32_t listed = 0;
+        for (std::uint32_t s = 0; s < found; s += 4) {
+            const __m128i packed = _mm_loadu_si128(reinterpret_cast<const __m128i*>(entries + s));
+            const __m128i ids = _mm_srli_epi32(packed, Candidates::kImageBits);
+            const double* a = base + 3 * std::size_t(std::uint32_t(_mm_cvtsi128_si32(ids)));
+            const double* b = base + 3 * std::size_t(std::uint32_t(_mm_extract_epi32(ids, 1)));
+            const double* e = base + 3 * std::size_t(std::uint32_t(_mm_extract_epi32(ids, 2)));
+            const double* f = base + 3 * std::size_t(std::uint32_t(_mm_extract_epi32(ids, 3)));
+            // (x y z -) of the 4 centres, transposed into one vector per axis (a masked load reads nothing past a
+            // centre, so none past the array's end).
+            const __m256d ra = _mm256_maskload_pd(a, xyz), rb = _mm256_maskload_pd(b, xyz);
+            const __m256d re = _mm256_maskload_pd(e, xyz), rf = _mm256_maskload_pd(f, xyz);
+            const __m256d lo0 = _mm256_unpacklo_pd(ra, rb), hi0 = _mm256_unpackhi_pd(ra, rb);
+            const __m256d lo1 = _mm256_unpacklo_pd(re, rf), hi1 = _mm256_unpackhi_pd(re, rf);
+            __m256d ex = _mm256_sub_pd(cx, _mm256_permute2f128_pd(lo0, lo1, 0x20));
+            __m256d ey = _mm256_sub_pd(cy, _mm256_permute2f128_pd(hi0, hi1, 0x20));
+            __m256d ez = _mm256_sub_pd(cz, _mm256_permute2f128_pd(lo0, lo1, 0x31));
+            const __m128i codes = _mm_and_si128(packed, imageMask);
+            if (_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(codes, primary))) != 0xF) {
+                alignas(16) std::uint32_t image[4];
+                _mm_store_si128(reinterpret_cast<__m128i*>(image), codes);
+                const ImageShifts& n = kImageShifts;
+                ex = _mm256_sub_pd(ex, _mm256_mul_pd(_mm256_setr_pd(n.nx[image[0]], n.nx[image[1]], n.nx[image[2]], n.nx[image[3]]), Lx));
+                ey = _mm256_sub_pd(ey, _mm256_mul_pd(_mm256_setr_pd(n.ny[image[0]], n.ny[image[1]], n.ny[image[2]], n.ny[image[3]]), Ly));
+                ez = _mm256_sub_pd(ez, _mm256_mul_pd(_mm256_setr_pd(n.nz[image[0]], n.nz[image[1]], n.nz[image[2]], n.nz[image[3]]), Lz));
+            }
+            const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ey, ey)), _mm256_mul_pd(ez, ez));
+            const unsigned within = unsigned(_mm256_movemask_pd(_mm256_cmp_pd(r2, cutoff2, _CMP_LT_OQ)));
+            const unsigned other = ~unsigned(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(ids, self))));
+            const unsigned keep = within & other & 15u;
+            const __m128i control = _mm_load_si128(reinterpret_cast<const __m128i*>(kLeftPack.bytes[keep]));
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(kept + listed), _mm_shuffle_epi8(packed, control));
+            listed += unsigned(__builtin_popcount(keep));
+        }
+        return listed;
+    }
+#endif
 
     /// Calls visit(j, image, r2) for every other centre that may be within reach of i's, with r2 the squared
     /// distance from i's centre to that image of j's centre (across a sliding boundary: the least over i's

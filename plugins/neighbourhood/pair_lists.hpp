@@ -98,11 +98,18 @@ public:
     void updatePartners(std::uint32_t i, OnWrite&& onWrite) {
         const std::uint32_t n = length(i);
         matched_.assign(n, 0);
+        const std::uint32_t* now = list(i);
+#ifdef RICOCHET_AVX2
+        if (vectorSearch_) prepareSearch(now, n);
+#endif
         for (std::uint32_t old : previous_) {
             const std::uint32_t j = Candidates::idOf(old);
-            const std::uint32_t* now = list(i);
             std::uint32_t k = 0;
-            while (k < n && Candidates::idOf(now[k]) != j) ++k;
+#ifdef RICOCHET_AVX2
+            if (vectorSearch_) k = searchAvx2(j, n);
+            else
+#endif
+                while (k < n && Candidates::idOf(now[k]) != j) ++k;
             if (k == n) {
                 remove(j, i);
                 continue;
@@ -117,6 +124,10 @@ public:
         }
     }
     void updatePartners(std::uint32_t i) { updatePartners(i, ignore); }
+
+    /// Whether updatePartners searches the new list 8 ids at a time (AVX2, where the processor has it); the
+    /// owner's `simd` parameter turns it off. Ids are unique in a list, so both find the same place.
+    void searchWithVectors(bool on) { vectorSearch_ = on && processorSimdLevel() >= SimdLevel::Avx2; }
 
     /// Drops j from owner's list (if there), and gives j another image in it.
     void remove(std::uint32_t owner, std::uint32_t j) {
@@ -148,6 +159,25 @@ private:
             if (hit) return row + k + __builtin_ctz(hit);
         }
         return nullptr;
+    }
+#endif
+#ifdef RICOCHET_AVX2
+    /// The ids of the n entries of a new list, for searchAvx2, and the rest of the last 8 an id no list holds.
+    void prepareSearch(const std::uint32_t* entries, std::uint32_t n) {
+        ids_.resize((n + 7) & ~7u);
+        for (std::uint32_t k = 0; k < n; ++k) ids_[k] = Candidates::idOf(entries[k]);
+        std::fill(ids_.begin() + n, ids_.end(), UINT32_MAX);
+    }
+    /// Where id j is among the n prepared ids (n if it is not): 8 compared at once. The scalar search's loop
+    /// ran to a different place for each of ~15 old partners (14 mispredicted branches per rebuild).
+    RICOCHET_AVX2_TARGET std::uint32_t searchAvx2(std::uint32_t j, std::uint32_t n) const {
+        const __m256i wanted = _mm256_set1_epi32(int(j));
+        for (std::uint32_t b = 0; b < n; b += 8) {
+            const __m256i ids = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ids_.data() + b));
+            const unsigned hit = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(ids, wanted))));
+            if (hit) return b + unsigned(__builtin_ctz(hit));
+        }
+        return n;
     }
 #endif
     template <class OnWrite>
@@ -187,6 +217,8 @@ private:
     LargeVector<std::uint32_t> rows_;  ///< in huge pages once large: read at random
     std::vector<std::uint32_t> previous_;  ///< the list before a rebuild
     std::vector<std::uint8_t> matched_;    ///< scratch of updatePartners()
+    std::vector<std::uint32_t> ids_;       ///< scratch of updatePartners(): the new list's ids (prepareSearch)
+    bool vectorSearch_ = false;
 };
 
 }  // namespace ricochet

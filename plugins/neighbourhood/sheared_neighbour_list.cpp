@@ -59,7 +59,9 @@ public:
 
     ShearedNeighbourList(const Config& config, System& system)
         : sys_(system), shell_(config.real("shell")), strainWindow_(config.real("strain_window")),
-          simd_(config.boolean("simd")), vectorised_(simdLevel(simd_) == SimdLevel::Avx512) {}
+          simd_(config.boolean("simd")), vectorised_(simdLevel(simd_) == SimdLevel::Avx512) {
+        lists_.searchWithVectors(simdLevel(simd_) >= SimdLevel::Avx2);
+    }
 
     const PluginSchema& schema() const override { return describe(); }
     void save(ConfigWriter& out) const override {

@@ -129,11 +129,11 @@ protected:
 /// Image of a partner: offsets nx in [-2, 2] (sliding images can need two box lengths), ny and nz in
 /// {-1, 0, 1}, packed in one byte.
 struct ImageCode {
-    static std::uint8_t pack(int nx, int ny, int nz) { return std::uint8_t((nx + 2) + 5 * (ny + 1) + 15 * (nz + 1)); }
+    static constexpr std::uint8_t pack(int nx, int ny, int nz) { return std::uint8_t((nx + 2) + 5 * (ny + 1) + 15 * (nz + 1)); }
     static constexpr std::uint8_t kPrimary = 2 + 5 + 15;
-    static int nx(std::uint8_t c) { return c % 5 - 2; }
-    static int ny(std::uint8_t c) { return (c / 5) % 3 - 1; }
-    static int nz(std::uint8_t c) { return c / 15 - 1; }
+    static constexpr int nx(std::uint8_t c) { return c % 5 - 2; }
+    static constexpr int ny(std::uint8_t c) { return (c / 5) % 3 - 1; }
+    static constexpr int nz(std::uint8_t c) { return c / 15 - 1; }
 };
 
 /// What a neighbourhood hands the interaction for one prediction: partner ids and the image of each, in one
