@@ -326,24 +326,29 @@ private:
             gap2[a][1] = straying_ ? 0.0 : above * above;
         }
         const double reach2 = cutoff2_ * (1 + 1e-9);
-        for (int dz = -1; dz <= 1; ++dz) {  // the order of CellGrid::forEachRowAround, then x
-            int z = k[2] + dz, nz = 0;
-            CellGrid::wrapIndex(z, nz, grid_.cells(2));
-            const double gz = dz ? gap2[2][dz > 0] : 0.0;
-            for (int dy = -1; dy <= 1; ++dy) {
-                int y = k[1] + dy, ny = 0;
-                CellGrid::wrapIndex(y, ny, grid_.cells(1));
-                const double gyz = gz + (dy ? gap2[1][dy > 0] : 0.0);
-                for (int dx = -1; dx <= 1; ++dx) {
-                    if (gyz + (dx ? gap2[0][dx > 0] : 0.0) > reach2) continue;
-                    int x = k[0] + dx, nx = 0;
-                    CellGrid::wrapIndex(x, nx, grid_.cells(0));
-                    blocks[cells] = grid_.block(std::size_t(grid_.index(x, y, z)));
-                    images[cells] = ImageCode::pack(nx, ny, nz);
-                    __builtin_prefetch(blocks[cells++]);
+        // Per axis, the 3 cells' indices (wrapped), their part of the image code and of the gap. The 27 cells
+        // are then taken without a branch: each is written, and counted if within reach (a branch per cell
+        // was 16 mispredicted per rebuild). A block asked for and not counted costs a prefetch.
+        int index[3][3], code[3][3];
+        double gap[3][3];
+        for (int a = 0; a < 3; ++a)
+            for (int d = -1; d <= 1; ++d) {
+                int x = k[a] + d, n = 0;
+                CellGrid::wrapIndex(x, n, grid_.cells(a));
+                index[a][d + 1] = x;
+                code[a][d + 1] = a == 0 ? n + 2 : a == 1 ? 5 * (n + 1) : 15 * (n + 1);  // ImageCode::pack, term by term
+                gap[a][d + 1] = d ? gap2[a][d > 0] : 0.0;
+            }
+        for (int dz = 0; dz < 3; ++dz)  // the order of CellGrid::forEachRowAround, then x
+            for (int dy = 0; dy < 3; ++dy) {
+                const double gyz = gap[2][dz] + gap[1][dy];
+                for (int dx = 0; dx < 3; ++dx) {
+                    blocks[cells] = grid_.block(std::size_t(grid_.index(index[0][dx], index[1][dy], index[2][dz])));
+                    images[cells] = std::uint8_t(code[0][dx] + code[1][dy] + code[2][dz]);
+                    __builtin_prefetch(blocks[cells]);
+                    cells += !(gyz + gap[0][dx] > reach2);
                 }
             }
-        }
         const Vec3* centres = centre_.data();
         std::uint32_t ends[27];
         // Scratch for 27 full cells (and a vector's tail), so the passes below write through plain pointers (a
