@@ -76,8 +76,10 @@ public:
     void prefetchNodesAhead(LookAhead& cursor, std::uint32_t distance) const {
         if (cursor.window != windows_ || cursor.next < current_) cursor = {windows_, current_};
         const std::uint32_t last = std::min(current_ + distance, nBuckets_ - 1);
+        // An empty bucket (kNone) asks for the line before the array: harmless, and cheaper than a branch on it.
+        const std::uintptr_t base = reinterpret_cast<std::uintptr_t>(nodes_.data());
         for (; cursor.next <= last; ++cursor.next)
-            if (head_[cursor.next] != kNone) __builtin_prefetch(&nodes_[head_[cursor.next]]);
+            __builtin_prefetch(reinterpret_cast<const void*>(base + std::uintptr_t(std::intptr_t(head_[cursor.next]) * std::intptr_t(sizeof(Node)))));
     }
     /// Asks for id's node (ahead of an update of it).
     void prefetchNode(std::uint32_t id) const { __builtin_prefetch(&nodes_[id]); }
