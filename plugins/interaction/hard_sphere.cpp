@@ -490,7 +490,8 @@ private:
             }
             const __m256d rv = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, ux), _mm256_mul_pd(dy, uy)), _mm256_mul_pd(dz, uz));
             const unsigned approaching = unsigned(_mm256_movemask_pd(_mm256_cmp_pd(rv, zero, _CMP_LT_OQ))) & live;
-            if (!approaching) continue;
+            // (No early exit when no lane approaches: one unpredictable branch fewer per 4 candidates costs less than
+            // the few operations it saved; the test below leaves such groups out all the same.)
             const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
             const __m256d gap = _mm256_sub_pd(r2, sigma2);
             const unsigned overlapping = approaching & unsigned(_mm256_movemask_pd(_mm256_cmp_pd(gap, zero, _CMP_LE_OQ)));
