@@ -31,12 +31,25 @@ inline double sphereExitTime(double dx, double dy, double dz, double vx, double 
     return t + (q <= 0 ? (root - q) / v2 : room / (q + root));
 }
 
+/// A prefetch the compiler cannot drop. GCC 12 at -O2 deleted whole loops of __builtin_prefetch (a prefetch is
+/// not a side effect, so a loop of nothing but prefetches may go): prefetchCandidates compiled to a bare `ret`,
+/// 30 % slower, in two hand-unrolled forms of the loop below (sessions 9 and 11). An `asm volatile` stays.
+inline void prefetchLine(const void* address) {
+#if defined(__x86_64__) && defined(__GNUC__)
+    asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(address)));
+#else
+    __builtin_prefetch(address);
+#endif
+}
+
 /// Asks for the records of the n partners a list or row of packed entries names (they are about to be read).
-/// Unrolled by 4: the loop's own counting and branching was a third of its instructions. (A hand-unrolled
-/// form with a `k + 4 <= n` loop was compiled by GCC 12 at -O2 to nothing at all: 30 % slower.)
+/// Unrolled by 4: the loop's own counting and branching was a third of its instructions. (Tried and dropped,
+/// session 11: steps of 4 on past the end, either to the stale words after a list, 0.98 side by side for lines
+/// nobody reads, or repeating the last entry, which had 2 fewer mispredicted branches per collision but 100 more
+/// instructions and gained nothing.)
 inline void prefetchRecords(const std::uint32_t* entries, std::uint32_t n, const Particle* particles) {
 #pragma GCC unroll 4
-    for (std::uint32_t k = 0; k < n; ++k) __builtin_prefetch(particles + Candidates::idOf(entries[k]));
+    for (std::uint32_t k = 0; k < n; ++k) prefetchLine(particles + Candidates::idOf(entries[k]));
 }
 
 class PairLists {
