@@ -43,8 +43,9 @@ public:
                          "the sliding boundary rebuilds its list (wider: fewer rebuilds, longer lists there)",
                          2, 64)
                 .boolean("simd", "true",
-                         "scan centres 8 at a time with AVX-512, or 4 with AVX2, where the processor has it when a list "
-                         "is rebuilt (false: one at a time); all make the same lists");
+                         "when a list is rebuilt, scan centres 8 at a time with AVX-512 or 4 with AVX2, and search the "
+                         "new list 8 ids at a time, where the processor has it (false: one at a time); all make the "
+                         "same lists");
         return schema;
     }
 

@@ -52,8 +52,8 @@ public:
                       "and fewer rebuilds",
                       1e-3, 10)
                 .boolean("simd", "true",
-                         "scan centres 8 at a time with AVX-512 where the processor has it when a list is made "
-                         "(false: one at a time); both make the same lists");
+                         "when a list is made, scan centres 8 at a time with AVX-512, and search the new list 8 ids at "
+                         "a time with AVX2, where the processor has it (false: one at a time); all make the same lists");
         return schema;
     }
 

@@ -1,7 +1,8 @@
 // The vector hot loops (HardSphere predictions and NeighbourList rebuilds, AVX-512 or AVX2; simd = true, the
 // default, where the processor has them) give the same trajectory to the last bit as the scalar ones
-// (simd = false): periodic images, Lees-Edwards, inelastic; with the lists' packed candidates, CellList's
-// gathered ones and CellList's stencil rows (which hold the particle itself). Every level the processor has
+// (simd = false): periodic images, Lees-Edwards, inelastic; with the lists' packed candidates (NeighbourList's
+// rebuild scans and both lists' searches of a new list included), CellList's gathered ones and CellList's
+// stencil rows (which hold the particle itself). Every level the processor has
 // is checked, each selected through RICOCHET_SIMD.
 #include "generate.hpp"
 #include "ricochet/scheduler.hpp"
@@ -45,10 +46,10 @@ std::vector<SimdLevel> vectorLevels() {
 void sameBits(const LatticeSpec& spec, const std::string& alpha, std::uint64_t collisions, const std::string& neighbourhood,
               SimdLevel level) {
     BOOST_TEST_CONTEXT(neighbourhood << ", " << simdLevelName(level)) {
-    const bool lists = neighbourhood == "NeighbourList";
+    const bool lists = neighbourhood == "NeighbourList" || neighbourhood == "ShearedNeighbourList";
     const SimdCap cap(simdLevelName(level));
     auto vectorised = make(spec, "HardSphere:alpha=" + alpha, neighbourhood);
-    auto scalar = make(spec, "HardSphere:alpha=" + alpha + ",simd=false", lists ? "NeighbourList:simd=false" : neighbourhood);
+    auto scalar = make(spec, "HardSphere:alpha=" + alpha + ",simd=false", lists ? neighbourhood + ":simd=false" : neighbourhood);
     for (System* sys : {vectorised.get(), scalar.get()}) Scheduler(*sys).run(test::collisions(collisions));
     BOOST_REQUIRE_EQUAL(vectorised->size(), scalar->size());
     BOOST_TEST(vectorised->collisions == scalar->collisions);
@@ -96,6 +97,8 @@ BOOST_AUTO_TEST_CASE(sheared_inelastic_same_bits) {
     spec.alpha = 0.7;
     spec.shearRate = 1;
     spec.seed = 12;
-    for (SimdLevel level : vectorLevels())
+    for (SimdLevel level : vectorLevels()) {
         for (const char* neighbourhood : kNeighbourhoods) sameBits(spec, "0.7", 60000, neighbourhood, level);
+        sameBits(spec, "0.7", 60000, "ShearedNeighbourList", level);
+    }
 }
