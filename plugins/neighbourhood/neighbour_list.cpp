@@ -337,7 +337,7 @@ private:
                 int x = k[a] + d, n = 0;
                 CellGrid::wrapIndex(x, n, grid_.cells(a));
                 index[a][d + 1] = x;
-                code[a][d + 1] = a == 0 ? n + 2 : a == 1 ? 5 * (n + 1) : 15 * (n + 1);  // ImageCode::pack, term by term
+                code[a][d + 1] = ImageCode::term(a, n);
                 gap[a][d + 1] = d ? gap2[a][d > 0] : 0.0;
             }
         for (int dz = 0; dz < 3; ++dz)  // the order of CellGrid::forEachRowAround, then x

@@ -129,7 +129,9 @@ protected:
 /// Image of a partner: offsets nx in [-2, 2] (sliding images can need two box lengths), ny and nz in
 /// {-1, 0, 1}, packed in one byte.
 struct ImageCode {
-    static constexpr std::uint8_t pack(int nx, int ny, int nz) { return std::uint8_t((nx + 2) + 5 * (ny + 1) + 15 * (nz + 1)); }
+    /// Axis a's part of the code for offset n along it: a code is the sum of its three axes' parts.
+    static constexpr int term(int axis, int n) { return axis == 0 ? n + 2 : axis == 1 ? 5 * (n + 1) : 15 * (n + 1); }
+    static constexpr std::uint8_t pack(int nx, int ny, int nz) { return std::uint8_t(term(0, nx) + term(1, ny) + term(2, nz)); }
     static constexpr std::uint8_t kPrimary = 2 + 5 + 15;
     static constexpr int nx(std::uint8_t c) { return c % 5 - 2; }
     static constexpr int ny(std::uint8_t c) { return (c / 5) % 3 - 1; }
