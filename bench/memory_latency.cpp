@@ -2,9 +2,10 @@
 // a few dozen cache lines at random (the particle, its list, its partners' records, queue nodes); how much
 // that costs depends only on where those lines live, L1, L2, L3 or DRAM, and that is set by N. This program
 // measures it: a chase through a random cyclic permutation of cache lines (each load's address comes from the
-// previous load, so nothing overlaps: the latency), and 8 such chases interleaved (the processor overlaps
-// independent misses: the cost per access when there is parallelism to find). The arrays are in huge pages
-// like the simulation's own large arrays, so the figures include no more TLB misses than a run has.
+// previous load, so nothing overlaps: the latency), and 8, 16 and 32 such chases interleaved (the processor
+// overlaps independent misses: the cost per access when there is that much parallelism to find). The arrays
+// are in huge pages like the simulation's own large arrays, so the figures include no more TLB misses than a
+// run has.
 //
 //   memory_latency [--min-kib K] [--max-mib M] [--seed S]
 #include "ricochet/huge_pages.hpp"
@@ -44,24 +45,20 @@ double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
     return std::chrono::duration<double>(b - a).count();
 }
 
-/// Nanoseconds per load: `chains` chases side by side, `steps` loads each.
-double chase(const ricochet::LargeVector<Line>& lines, int chains, std::uint64_t steps) {
-    std::uint32_t at[8];
-    for (int c = 0; c < chains; ++c) at[c] = std::uint32_t((std::uint64_t(c) * lines.size()) / std::uint64_t(chains));
+/// Nanoseconds per load: `Chains` chases side by side, `steps` loads each (in all, not each).
+template <int Chains>
+double chase(const ricochet::LargeVector<Line>& lines, std::uint64_t steps) {
+    steps /= Chains;
+    std::uint32_t at[Chains];
+    for (int c = 0; c < Chains; ++c) at[c] = std::uint32_t((std::uint64_t(c) * lines.size()) / std::uint64_t(Chains));
     const Line* base = lines.data();
     const auto start = std::chrono::steady_clock::now();
-    if (chains == 1) {
-        std::uint32_t k = at[0];
-        for (std::uint64_t s = 0; s < steps; ++s) k = base[k].next;
-        at[0] = k;
-    } else {
-        for (std::uint64_t s = 0; s < steps; ++s)
-            for (int c = 0; c < 8; ++c) at[c] = base[at[c]].next;
-    }
+    for (std::uint64_t s = 0; s < steps; ++s)
+        for (int c = 0; c < Chains; ++c) at[c] = base[at[c]].next;
     const auto end = std::chrono::steady_clock::now();
     volatile std::uint32_t sink = at[0];  // keeps the chase from being optimised away
     (void)sink;
-    return seconds(start, end) * 1e9 / double(steps * std::uint64_t(chains));
+    return seconds(start, end) * 1e9 / double(steps * std::uint64_t(Chains));
 }
 
 void usage() {
@@ -70,7 +67,8 @@ void usage() {
         "  --min-kib K   smallest working set, KiB (default 16)\n"
         "  --max-mib M   largest working set, MiB (default 512)\n"
         "  --seed S      of the random permutation (default 1)\n"
-        "Prints one row per size: ns per dependent load (latency), ns per load with 8 independent chains.");
+        "Prints one row per size: ns per dependent load (latency), and ns per load with 8, 16 and 32 independent\n"
+        "chains (how many misses the processor keeps in flight: the floor under ~60 lines per collision).");
 }
 
 }  // namespace
@@ -101,16 +99,16 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    std::printf("# working_set_kib  ns_per_dependent_load  ns_per_load_8_chains\n");
+    std::printf("# working_set_kib  ns_per_dependent_load  ns_per_load_8_chains  16_chains  32_chains\n");
     for (std::uint64_t bytes = minKib << 10; bytes <= (maxMib << 20); bytes *= 2) {
         ricochet::LargeVector<Line> lines(bytes / sizeof(Line));
         linkRandomCycle(lines, seed);
         // Enough loads to pass through the set a few times and to last ~0.1 s at least.
         const std::uint64_t steps = std::max<std::uint64_t>(4 * lines.size(), std::uint64_t(1) << 22);
-        chase(lines, 1, lines.size());  // warm: the set is where it will be during the timing
-        const double latency = chase(lines, 1, steps);
-        const double parallel = chase(lines, 8, steps / 8);
-        std::printf("%10llu  %8.2f  %8.2f\n", (unsigned long long)(bytes >> 10), latency, parallel);
+        chase<1>(lines, lines.size());  // warm: the set is where it will be during the timing
+        const double latency = chase<1>(lines, steps);
+        const double eight = chase<8>(lines, steps), sixteen = chase<16>(lines, steps), many = chase<32>(lines, steps);
+        std::printf("%10llu  %8.2f  %8.2f  %8.2f  %8.2f\n", (unsigned long long)(bytes >> 10), latency, eight, sixteen, many);
         std::fflush(stdout);
     }
     return 0;

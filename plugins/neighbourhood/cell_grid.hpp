@@ -1,9 +1,11 @@
 #pragma once
 // A grid of cells over the box, shared by the CellList and NeighbourList neighbourhoods. Each cell is a block
-// [count, id, id, ...] of one capacity for all (doubled for all when one fills up: rare, O(cells)), so a scan
-// reads contiguous memory; slot_ is each particle's place in its block. The order inside a block is
-// irrelevant to the results (predictions are minima over a total order), so only the cell of each particle
-// needs saving.
+// [count, word, word, ...] of one capacity for all (doubled for all when one fills up: rare, O(cells)), so a
+// scan reads contiguous memory; slot_ is each particle's place in its block. A word is a particle's id, or,
+// with tags (useTags), the id shifted up with a few bits of the owner's beside it (NeighbourList: where in
+// the cell the centre lies, so that a scan can pass over most centres without reading them). The order
+// inside a block is irrelevant to the results (predictions are minima over a total order), so only the cell
+// of each particle needs saving.
 #include "ricochet/errors.hpp"
 #include "ricochet/huge_pages.hpp"
 #include "ricochet/particle.hpp"
@@ -50,8 +52,12 @@ public:
     /// Cell of a position (clamped: a point a rounding error outside the box belongs to the face cell).
     std::uint32_t cellOfPosition(const Vec3& r) const {
         int k[3];
-        for (int a = 0; a < 3; ++a) k[a] = std::clamp(int(std::floor(r[a] / width_[a])), 0, n_[a] - 1);
+        coordsOfPosition(r, k);
         return std::uint32_t(index(k[0], k[1], k[2]));
+    }
+    /// The same cell's coordinates.
+    void coordsOfPosition(const Vec3& r, int k[3]) const {
+        for (int a = 0; a < 3; ++a) k[a] = std::clamp(int(std::floor(r[a] / width_[a])), 0, n_[a] - 1);
     }
     /// Calls visit(y, z, ny, nz, centre) for the 9 rows along x around cell coordinates k: y and z folded into
     /// the grid, ny and nz the periodic images they came from, `centre` for k's own row.
@@ -73,56 +79,75 @@ public:
         else if (k >= n) k -= n, image = 1;
     }
 
-    /// Places every particle: particle i in cell cellOfParticle[i].
-    void fill(const std::vector<std::uint32_t>& cellOfParticle) {
+    /// Words are id << bits | tag from now on (before fill; 0 bits: the id alone, the default).
+    void useTags(int bits) { tagBits_ = bits; }
+    int tagBits() const { return tagBits_; }
+    std::uint32_t idOf(std::uint32_t word) const { return word >> tagBits_; }
+
+    /// Places every particle: particle i in cell cellOfParticle[i], with tags[i] beside it (none: 0).
+    void fill(const std::vector<std::uint32_t>& cellOfParticle, const std::vector<std::uint32_t>& tags = {}) {
         cell_ = cellOfParticle;
         std::vector<std::uint32_t> count(size(), 0);
         std::uint32_t fullest = 0;
         for (std::uint32_t c : cell_) fullest = std::max(fullest, ++count[c]);
-        layout(std::max<std::uint32_t>(7, (fullest + 1) | 3u));  // count + ids: a multiple of 4 words
+        std::vector<std::uint32_t> words(cell_.size());
+        for (std::uint32_t i = 0; i < cell_.size(); ++i) words[i] = wordOf(i, tags.empty() ? 0 : tags[i]);
+        layout(std::max<std::uint32_t>(7, (fullest + 1) | 3u), words);  // count + words: a multiple of 4
     }
     std::uint32_t cellOf(std::uint32_t i) const { return cell_[i]; }
     const std::vector<std::uint32_t>& membership() const { return cell_; }
-    /// Block of cell c: block[0] members, ids in block[1 .. block[0]].
+    /// Block of cell c: block[0] members, their words in block[1 .. block[0]].
     const std::uint32_t* block(std::size_t c) const { return cells_.data() + c * stride_; }
-    /// Ids a block holds; any block may be read kReadAhead words past its end (the last one too).
+    /// Words a block holds; any block may be read kReadAhead words past its end (the last one too).
     std::uint32_t capacity() const { return stride_ - 1; }
     static constexpr std::uint32_t kReadAhead = 8;
-    /// Place of particle i in its cell's block: block[slot(i)] == i.
+    /// Place of particle i in its cell's block: idOf(block[slot(i)]) == i.
     std::uint32_t slot(std::uint32_t i) const { return slot_[i]; }
 
-    void move(std::uint32_t i, std::uint32_t c) {
-        if (c == cell_[i]) return;
+    /// Particle i is now in cell c, with `tag` beside it.
+    void move(std::uint32_t i, std::uint32_t c, std::uint32_t tag = 0) {
+        if (c == cell_[i]) {
+            cells_[std::size_t(c) * stride_ + slot_[i]] = wordOf(i, tag);
+            return;
+        }
         remove(i);
-        insert(i, c);
+        insert(i, c, wordOf(i, tag));
     }
 
 private:
-    void layout(std::uint32_t capacity) {
+    std::uint32_t wordOf(std::uint32_t i, std::uint32_t tag) const { return (i << tagBits_) | tag; }
+    /// Blocks of `capacity` words, particle i's word words[i].
+    void layout(std::uint32_t capacity, const std::vector<std::uint32_t>& words) {
         stride_ = capacity + 1;
         cells_.assign(size() * stride_ + kReadAhead, 0);
         slot_.assign(cell_.size(), 0);
-        for (std::uint32_t i = 0; i < cell_.size(); ++i) insert(i, cell_[i]);
+        for (std::uint32_t i = 0; i < cell_.size(); ++i) insert(i, cell_[i], words[i]);
     }
-    void insert(std::uint32_t i, std::uint32_t c) {
+    void insert(std::uint32_t i, std::uint32_t c, std::uint32_t word) {
         cell_[i] = c;
         std::uint32_t* b = cells_.data() + std::size_t(c) * stride_;
         if (b[0] + 1 == stride_) {
-            layout(2 * (stride_ - 1));  // full: double every cell's capacity (re-inserts i too)
+            // Full: double every cell's capacity, re-inserting every particle's word (i's too).
+            std::vector<std::uint32_t> words(cell_.size());
+            for (std::uint32_t k = 0; k < cell_.size(); ++k)
+                if (k != i) words[k] = cells_[std::size_t(cell_[k]) * stride_ + slot_[k]];
+            words[i] = word;
+            layout(2 * (stride_ - 1), words);
             return;
         }
         slot_[i] = ++b[0];
-        b[b[0]] = i;
+        b[b[0]] = word;
     }
     void remove(std::uint32_t i) {
         std::uint32_t* b = cells_.data() + std::size_t(cell_[i]) * stride_;
         const std::uint32_t last = b[b[0]--];
         b[slot_[i]] = last;
-        slot_[last] = slot_[i];
+        slot_[idOf(last)] = slot_[i];
     }
 
     int n_[3] = {0, 0, 0};
     double width_[3] = {1, 1, 1};
+    int tagBits_ = 0;
     std::uint32_t stride_ = 1;
     LargeVector<std::uint32_t> cells_, slot_;  ///< in huge pages once large (ricochet/huge_pages.hpp): read at random
     std::vector<std::uint32_t> cell_;  ///< a plain vector: membership() hands it out as one

@@ -21,6 +21,7 @@
 #include "ricochet/text_util.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -161,6 +162,12 @@ public:
 
 private:
     static constexpr std::uint32_t kRebuild = 6;
+    /// What passPlacesAvx2 needs of the cells a rebuild scans: per axis, each cell's offset in units of its
+    /// places less i's place (axis: for the three cells below, at and above i's), and its image code.
+    struct CellPlaces {
+        int axis[3][3];
+        std::int32_t offset[3][27], image[27];
+    };
     /// A list entry packs the neighbour's id and its image code (< 75) in one word: compact lists matter more
     /// than the 2^25 particles this allows.
     static constexpr int kImageBits = Candidates::kImageBits;
@@ -229,6 +236,17 @@ private:
                              std::to_string(3 + windowCells_) + " cells of sigma_max + shell along x (L_x = " +
                              formatDouble(L.x()) + " holds " + std::to_string(n[0]) + "); use more particles along x");
         grid_.setUp(n, L);
+        // Places in the grid's words (passPlacesAvx2): where the AVX2 rebuild scan runs, with as many bits per
+        // axis as the ids leave (4 up to 2^20 particles, 2 at 2^25).
+        filterBits_ = 0;
+        if (simdLevel_ == SimdLevel::Avx2 && !sliding_)
+            filterBits_ = std::min(4, (32 - int(std::bit_width(std::uint32_t(std::max<std::size_t>(sys_.size(), 2) - 1)))) / 3);
+        grid_.useTags(3 * filterBits_);
+        for (int a = 0; a < 3 && filterBits_; ++a) {
+            unit_[a] = float(grid_.width(a) / (1 << filterBits_));
+            inverseUnit_[a] = (1 << filterBits_) / grid_.width(a);
+        }
+        filterLimit2_ = float(cutoff * cutoff * (1 + 1e-5));
         windowMargin_ = 1e-9 * L.x();
         cellMargin_ = 1e-9 * std::max({L.x(), L.y(), L.z()});
     }
@@ -260,8 +278,14 @@ private:
         for (std::uint32_t i = 0; i < sys_.size(); ++i) faceAxes_[i] = facesWithinReach(centre_[i]);
         lastRebuild_ = rebuilt_.empty() ? 0 : *std::max_element(rebuilt_.begin(), rebuilt_.end());
         std::vector<std::uint32_t> member(sys_.size());
-        for (std::uint32_t i = 0; i < sys_.size(); ++i) member[i] = grid_.cellOfPosition(centre_[i]);
-        grid_.fill(member);
+        std::vector<std::uint32_t> places(filterBits_ ? sys_.size() : 0);
+        for (std::uint32_t i = 0; i < sys_.size(); ++i) {
+            int k[3];
+            grid_.coordsOfPosition(centre_[i], k);
+            member[i] = std::uint32_t(grid_.index(k[0], k[1], k[2]));
+            if (filterBits_) places[i] = placeOf(centre_[i], k);
+        }
+        grid_.fill(member, places);
         straying_ = false;
         for (std::uint32_t i = 0; i < sys_.size(); ++i) noteStraying(i);
     }
@@ -298,7 +322,7 @@ private:
     void forEachParticleByCell(Visit&& visit) const {
         for (std::size_t c = 0; c < grid_.size(); ++c) {
             const std::uint32_t* block = grid_.block(c);
-            for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) visit(block[s]);
+            for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) visit(grid_.idOf(block[s]));
         }
     }
 
@@ -332,12 +356,16 @@ private:
         // was 16 mispredicted per rebuild). A block asked for and not counted costs a prefetch.
         int index[3][3], code[3][3];
         double gap[3][3];
+        CellPlaces places;  // for passPlacesAvx2
+        const std::uint32_t own = placeOf(ci, k);
+        const int side = 1 << filterBits_;
         for (int a = 0; a < 3; ++a)
             for (int d = -1; d <= 1; ++d) {
                 int x = k[a] + d, n = 0;
                 CellGrid::wrapIndex(x, n, grid_.cells(a));
                 index[a][d + 1] = x;
                 code[a][d + 1] = ImageCode::term(a, n);
+                places.axis[a][d + 1] = d * side - int(own >> ((2 - a) * filterBits_) & std::uint32_t(side - 1));
                 gap[a][d + 1] = d ? gap2[a][d > 0] : 0.0;
             }
         for (int dz = 0; dz < 3; ++dz)  // the order of CellGrid::forEachRowAround, then x
@@ -346,6 +374,8 @@ private:
                 for (int dx = 0; dx < 3; ++dx) {
                     blocks[cells] = grid_.block(std::size_t(grid_.index(index[0][dx], index[1][dy], index[2][dz])));
                     images[cells] = std::uint8_t(code[0][dx] + code[1][dy] + code[2][dz]);
+                    places.offset[0][cells] = places.axis[0][dx], places.offset[1][cells] = places.axis[1][dy];
+                    places.offset[2][cells] = places.axis[2][dz], places.image[cells] = images[cells];
                     __builtin_prefetch(blocks[cells]);
                     cells += !(gyz + gap[0][dx] > reach2);
                 }
@@ -355,15 +385,20 @@ private:
         // Scratch for 27 full cells (and a vector's tail), so the passes below write through plain pointers (a
         // push_back checked the capacity at every id), and the list is counted in a register and stored once (an
         // append per centre read and wrote the length in memory, and checked for a full row).
-        const std::size_t room = 27 * std::size_t(grid_.capacity()) + 4;
+        const std::size_t room = 27 * std::size_t(grid_.capacity()) + 8;
         if (nearby_.size() < room) nearby_.resize(room), kept_.resize(room);
         std::uint32_t* entries = nearby_.data();  // packed: id and image, as the list will hold them
+#ifdef RICOCHET_AVX2
+        if (filterBits_ && !straying_)
+            return lists_.assign(i, kept_.data(), keepWithinCutoffAvx2(i, entries, passPlacesAvx2(blocks, places, cells, entries)));
+#endif
         std::uint32_t found = 0;
         for (int c = 0; c < cells; ++c) {
             const std::uint32_t* block = blocks[c];
             for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
-                __builtin_prefetch(centres + block[s]);
-                entries[found++] = Candidates::pack(block[s], images[c]);
+                const std::uint32_t j = grid_.idOf(block[s]);
+                __builtin_prefetch(centres + j);
+                entries[found++] = Candidates::pack(j, images[c]);
             }
             ends[c] = found;
         }
@@ -385,6 +420,61 @@ private:
     }
 
 #ifdef RICOCHET_AVX2
+    /// The middle pass of appendNearbyCentres with places (filterBits_): the entries of the centres in the
+    /// `cells` blocks that may be within the cutoff by their places in their cells, 8 words at a time, without
+    /// reading a centre. Per axis, the places of i and j, a = (j's cell offset) * 2^b + q_j - q_i units apart,
+    /// put j's centre at least max(|a| - 1, 0) units from i's (each place is the floor of the position in
+    /// units); the least distance those give is compared with the cutoff (in floats, against a cutoff a hair
+    /// larger, filterLimit2_: every pair within the cutoff passes, ~1.3 others in 14 do). Of the ~75 centres
+    /// of a rebuild's cells ~19 pass; only theirs are read then, by the last pass, which decides exactly as
+    /// without places. Returns how many were written to `entries`, in the order of the scalar pass.
+    RICOCHET_AVX2_TARGET std::uint32_t passPlacesAvx2(const std::uint32_t* const* blocks, const CellPlaces& places, int cells,
+                                                      std::uint32_t* entries) const {
+        // For each 8-bit mask, the lanes of its set bits in order (the rest 0): a left-pack by vpermd.
+        alignas(16) static constexpr auto kLeftPack8 = [] {
+            struct Table { std::uint8_t lanes[256][8]; } t{};
+            for (int m = 0; m < 256; ++m)
+                for (int lane = 0, out = 0; lane < 8; ++lane)
+                    if (m & (1 << lane)) t.lanes[m][out++] = std::uint8_t(lane);
+            return t;
+        }();
+        const int bits = filterBits_;
+        const __m256i mask = _mm256_set1_epi32((1 << bits) - 1);
+        const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        const __m256 ux = _mm256_set1_ps(unit_[0]), uy = _mm256_set1_ps(unit_[1]), uz = _mm256_set1_ps(unit_[2]);
+        const __m256 limit = _mm256_set1_ps(filterLimit2_);
+        const __m128i idShift = _mm_cvtsi32_si128(grid_.tagBits()), yShift = _mm_cvtsi32_si128(bits), xShift = _mm_cvtsi32_si128(2 * bits);
+        std::uint32_t found = 0;
+        for (int c = 0; c < cells; ++c) {
+            const std::uint32_t* block = blocks[c];
+            const int count = int(block[0]);
+            const __m256i ox = _mm256_set1_epi32(places.offset[0][c]), oy = _mm256_set1_epi32(places.offset[1][c]);
+            const __m256i oz = _mm256_set1_epi32(places.offset[2][c]), image = _mm256_set1_epi32(places.image[c]);
+            for (int g = 0; g < count; g += 8) {  // reads at most kReadAhead words past the block, which the grid allows
+                const __m256i words = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(block + 1 + g));
+                const __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(count - g), lane);
+                const __m256 ex = leastApartAvx2(_mm256_and_si256(_mm256_srl_epi32(words, xShift), mask), ox, ux);
+                const __m256 ey = leastApartAvx2(_mm256_and_si256(_mm256_srl_epi32(words, yShift), mask), oy, uy);
+                const __m256 ez = leastApartAvx2(_mm256_and_si256(words, mask), oz, uz);
+                const __m256 least2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ex, ex), _mm256_mul_ps(ey, ey)), _mm256_mul_ps(ez, ez));
+                const __m256 pass = _mm256_and_ps(_mm256_cmp_ps(least2, limit, _CMP_LT_OQ), _mm256_castsi256_ps(live));
+                const unsigned keep = unsigned(_mm256_movemask_ps(pass));
+                const __m256i packed = _mm256_or_si256(_mm256_slli_epi32(_mm256_srl_epi32(words, idShift), Candidates::kImageBits), image);
+                const __m256i control = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(kLeftPack8.lanes[keep])));
+                _mm256_storeu_si256(reinterpret_cast<__m256i*>(entries + found), _mm256_permutevar8x32_epi32(packed, control));
+                found += unsigned(__builtin_popcount(keep));
+            }
+        }
+        return found;
+    }
+
+    /// Along one axis, the least distance max(|place + offset| - 1, 0) * unit (see passPlacesAvx2).
+    static RICOCHET_AVX2_TARGET __m256 leastApartAvx2(__m256i place, __m256i offset, __m256 unit) {
+        const __m256i apart = _mm256_abs_epi32(_mm256_add_epi32(place, offset));
+        const __m256i least = _mm256_max_epi32(_mm256_sub_epi32(apart, _mm256_set1_epi32(1)), _mm256_setzero_si256());
+        return _mm256_mul_ps(_mm256_cvtepi32_ps(least), unit);
+    }
+
     /// The last pass of appendNearbyCentres, 4 centres at a time in one run over all the cells (the scalar
     /// pass's loop per cell ended unpredictably after 0-8 centres: 20 mispredicted branches per rebuild): the
     /// same differences, image shifts (subtracting +0 where the scalar pass subtracts nothing) and sums, so the
@@ -516,7 +606,7 @@ private:
         const Vec3& ci = centre_[i];
         const Vec3& L = sys_.boundary->length();
         for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
-            const std::uint32_t j = block[s];
+            const std::uint32_t j = grid_.idOf(block[s]);
             if (j == i) continue;
             Vec3 e = separation(ci, centre_[j], nx, ny, nz, L);
             if (sliding_ && ny) e.x() = nearestOverWindow(i, e.x(), ny);
@@ -544,7 +634,7 @@ private:
         for (std::uint32_t k = 0; k < count; k += 8) {
             const std::uint32_t lanes = std::min<std::uint32_t>(8, count - k);
             const __mmask8 loaded = __mmask8((1u << lanes) - 1);
-            const __m256i j = _mm256_maskz_loadu_epi32(loaded, block + 1 + k);
+            const __m256i j = _mm256_srl_epi32(_mm256_maskz_loadu_epi32(loaded, block + 1 + k), _mm_cvtsi32_si128(grid_.tagBits()));
             const __mmask8 live = _mm256_mask_cmpneq_epi32_mask(loaded, j, self);
             const __m256i slot = _mm256_add_epi32(_mm256_slli_epi32(j, 1), j);  // 3 doubles per centre
             const __m512d ex = _mm512_sub_pd(_mm512_sub_pd(cx, _mm512_mask_i32gather_pd(zero, live, slot, base, 8)), sx);
@@ -581,10 +671,25 @@ private:
         return axes;
     }
 
+    /// The place of centre c in its cell: per axis, the floor of its position in the cell in units of
+    /// width / 2^filterBits_, packed x, y, z from the top (0 without places).
+    std::uint32_t placeOf(const Vec3& c, const int k[3]) const {
+        if (!filterBits_) return 0;
+        const double top = double((1 << filterBits_) - 1);
+        std::uint32_t place = 0;
+        for (int a = 0; a < 3; ++a) {
+            const double units = std::floor((c[a] - k[a] * grid_.width(a)) * inverseUnit_[a]);
+            place = (place << filterBits_) | std::uint32_t(std::clamp(units, 0.0, top));
+        }
+        return place;
+    }
+
     void moveCentre(std::uint32_t i, const Vec3& r) {
         centre_[i] = r;
         faceAxes_[i] = facesWithinReach(r);
-        grid_.move(i, grid_.cellOfPosition(r));
+        int k[3];
+        grid_.coordsOfPosition(r, k);
+        grid_.move(i, std::uint32_t(grid_.index(k[0], k[1], k[2])), placeOf(r, k));
         noteStraying(i);
     }
     /// Saved centres are positions of particles inside the box (wrapped): one outside it is an edit gone wrong.
@@ -618,6 +723,12 @@ private:
     /// time (gathered or loaded one by one) measured no faster than the scalar loop, which waits for the centres.
     SimdLevel simdLevel_;
     double cutoff2_ = 0, exitRadius2_ = 0, windowMargin_ = 0, cellMargin_ = 0;
+    /// Places (passPlacesAvx2): bits per axis (0: none), the unit along each axis, and the squared cutoff a hair
+    /// larger, in floats.
+    int filterBits_ = 0;
+    float unit_[3] = {1, 1, 1};
+    double inverseUnit_[3] = {1, 1, 1};
+    float filterLimit2_ = 0;
     bool straying_ = false;  ///< a centre lies farther than cellMargin_ outside its cell (see noteStraying)
     bool sliding_ = false;
     // Per particle (saved): the centre of its bounding sphere, the sequence number of its last rebuild, and

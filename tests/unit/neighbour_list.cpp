@@ -6,10 +6,13 @@
 #include "ricochet/scheduler.hpp"
 #include "ricochet/state_file.hpp"
 #include "test_support.hpp"
+#include "../../plugins/simd_support.hpp"
 
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -138,6 +141,50 @@ BOOST_AUTO_TEST_CASE(mixture_never_overlaps) {
     const double e0 = test::kineticEnergy(*sys);
     runWithoutOverlaps(*sys, 100000, 5);
     BOOST_TEST(std::fabs(test::kineticEnergy(*sys) / e0 - 1) < 1e-10);
+}
+
+// The AVX2 rebuild scan passes over most centres by their places in their cells (a few bits of each cell's
+// words) and reads only those that may be within the cutoff. Lists made by it during a run must hold exactly
+// the pairs that the scalar scan, which reads every centre, lists from the same centres: a pair it passed over
+// wrongly is a list entry missing here, whether or not that pair would have collided soon.
+BOOST_AUTO_TEST_CASE(rebuilt_lists_hold_every_pair_the_scalar_scan_lists) {
+    const std::string dir = test::temporaryDirectory("nl_places");
+    LatticeSpec box;  // rectangular (cells of three widths), a mixture: the cutoff is sigma_max + shell
+    box.cells = {7, 5, 4};
+    box.density = 0.7;
+    box.seed = 9;
+    box.species = {{Species{"A", 1.0, 1.0}, 0.7}, {Species{"B", 0.5, 0.7}, 0.3}};
+    auto rectangular = makeLatticeState(box);
+    useNeighbourList(*rectangular, ":shell=0.4");
+    auto cubic = dense(12);
+    int checked = 0;
+    for (System* sys : {cubic.get(), rectangular.get()}) {
+        {
+            Scheduler scheduler(*sys);
+            scheduler.run(test::collisions(40 * sys->size()));  // every particle rebuilt many times
+            scheduler.exportEvents();
+        }
+        const std::string file = dir + "/state" + std::to_string(checked++) + ".xml";
+        saveState(*sys, file);
+        setenv("RICOCHET_SIMD", "off", 1);  // read when the plugins are made, by loadState
+        auto scalar = loadState(file);
+        unsetenv("RICOCHET_SIMD");
+        scalar->neighbourhood->build();
+        std::size_t differing = 0;
+        for (std::uint32_t i = 0; i < sys->size(); ++i) {
+            auto entries = [i](const System& s) {
+                Candidates c;
+                s.neighbourhood->gather(i, s.now, c);
+                std::vector<std::uint32_t> e(c.packed, c.packed + c.size());
+                std::sort(e.begin(), e.end());
+                return e;
+            };
+            if (entries(*sys) != entries(*scalar)) ++differing;
+        }
+        BOOST_TEST(differing == 0u, differing << " of " << sys->size() << " lists differ");
+    }
+    if (processorSimdLevel() < SimdLevel::Avx2) BOOST_TEST_MESSAGE("no AVX2 here: both scans were the scalar one");
+    std::filesystem::remove_all(dir);
 }
 
 BOOST_AUTO_TEST_CASE(too_small_a_box_is_refused_with_the_reason) {
