@@ -126,10 +126,17 @@ public:
         p.streamTo(now);
         if (data != kRebuild) sys_.boundary->wrap(p, int(data / 2), data % 2 ? 1 : -1, now);
         lists_.startRebuild(i);
-        moveCentre(i, p.r);
+        int k[3];
+        placeCentre(i, p.r, k);
         rebuilt_[i] = ++lastRebuild_;
         window_[i] = sliding_ ? currentWindow(now) : 0;
-        appendNearbyCentres(i);
+        // A scan by places reads i's new centre, not its word in the grid: the grid learns i's new cell after
+        // it, when i's block has been asked for with the others (moved first, the word's write waited for that
+        // line alone: 300 cycles a rebuild at N = 32 000). Other scans find the cells through the grid.
+        const bool byPlaces = filterBits_ && !straying_;
+        if (!byPlaces) moveInGrid(i, k);
+        appendNearbyCentres(i, k);
+        if (byPlaces) moveInGrid(i, k);
         lists_.updatePartners(i);
         prefetchCandidates(i);  // the new partners' records, which the prediction that follows reads
         return false;  // the trajectory (up to images) is unchanged: partners' predictions stay valid
@@ -331,12 +338,11 @@ private:
     /// for (prefetched), then their ids are read, each centre asked for as its id is read, then the distances
     /// are compared. In one pass the processor discarded the loads it had started for the next centres at
     /// each unpredictable comparison, and for the next cells at each cell's end.
-    void appendNearbyCentres(std::uint32_t i) {
+    void appendNearbyCentres(std::uint32_t i, const int k[3]) {
         if (sliding_ || simdLevel_ == SimdLevel::Avx512) return forEachNearbyCentre(i, AppendWithinCutoff{*this, i});
         const std::uint32_t* blocks[27];
         std::uint8_t images[27];
-        int k[3], cells = 0;
-        grid_.coords(grid_.cellOf(i), k);
+        int cells = 0;
         // Of the 26 cells around i's, those wholly beyond the cutoff from i's centre are left out (~7 of 26 on
         // average): their centres could not be listed anyway. gap2[a][s] is the squared distance along axis
         // a from i's centre to the cell on side s (0: below, 1: above), less the margin every centre may stray
@@ -684,13 +690,15 @@ private:
         return place;
     }
 
-    void moveCentre(std::uint32_t i, const Vec3& r) {
+    /// i's centre is now r, in the cell of coordinates k (set here); the grid is not told (moveInGrid).
+    void placeCentre(std::uint32_t i, const Vec3& r, int k[3]) {
         centre_[i] = r;
         faceAxes_[i] = facesWithinReach(r);
-        int k[3];
         grid_.coordsOfPosition(r, k);
-        grid_.move(i, std::uint32_t(grid_.index(k[0], k[1], k[2])), placeOf(r, k));
-        noteStraying(i);
+        noteStraying(i, k);
+    }
+    void moveInGrid(std::uint32_t i, const int k[3]) {
+        grid_.move(i, std::uint32_t(grid_.index(k[0], k[1], k[2])), placeOf(centre_[i], k));
     }
     /// Saved centres are positions of particles inside the box (wrapped): one outside it is an edit gone wrong.
     void refuseOutsideTheBox(std::uint32_t i) const {
@@ -707,6 +715,10 @@ private:
     void noteStraying(std::uint32_t i) {
         int k[3];
         grid_.coords(grid_.cellOf(i), k);
+        noteStraying(i, k);
+    }
+    /// The same, for i's centre in the cell of coordinates k.
+    void noteStraying(std::uint32_t i, const int k[3]) {
         for (int a = 0; a < 3; ++a) {
             const double w = grid_.width(a), x = centre_[i][a];
             if (!(x >= k[a] * w - cellMargin_ && x <= (k[a] + 1) * w + cellMargin_)) straying_ = true;
