@@ -4,6 +4,8 @@
 // (about half the candidates of 27 cells at liquid densities). Leaving the bounding sphere, or the box, is
 // an event of the particle ("rebuild"): it is re-centred, wrapped into the box, and its list is made anew from
 // a coarse grid of centres; its old and new neighbours' lists are updated with it, so lists stay symmetric.
+// The grid keeps, beside each id, where in its cell the centre lies (a few bits per axis), so that the AVX2
+// scan of a rebuild reads only the centres that may be within reach (passPlacesAvx2).
 //
 // Sliding (Lees-Edwards) images move relative to the centres. A particle in the top or bottom row of the grid
 // lists the images across the y boundary that come within reach while the offset moves through a window of
@@ -431,9 +433,9 @@ private:
     /// reading a centre. Per axis, the places of i and j, a = (j's cell offset) * 2^b + q_j - q_i units apart,
     /// put j's centre at least max(|a| - 1, 0) units from i's (each place is the floor of the position in
     /// units); the least distance those give is compared with the cutoff (in floats, against a cutoff a hair
-    /// larger, filterLimit2_: every pair within the cutoff passes, ~1.3 others in 14 do). Of the ~75 centres
-    /// of a rebuild's cells ~19 pass; only theirs are read then, by the last pass, which decides exactly as
-    /// without places. Returns how many were written to `entries`, in the order of the scalar pass.
+    /// larger, filterLimit2_: every pair within the cutoff passes). Of the ~75 centres of a rebuild's cells ~19
+    /// pass, ~14 of them within the cutoff; only theirs are read then, by the last pass, which decides exactly
+    /// as without places. Returns how many were written to `entries`, in the order of the scalar pass.
     RICOCHET_AVX2_TARGET std::uint32_t passPlacesAvx2(const std::uint32_t* const* blocks, const CellPlaces& places, int cells,
                                                       std::uint32_t* entries) const {
         // For each 8-bit mask, the lanes of its set bits in order (the rest 0): a left-pack by vpermd.
@@ -731,8 +733,8 @@ private:
     /// rounding error early still lasts a cell: no rebuild loops at one instant.
     int windowCells_;
     bool simd_;  ///< the parameter
-    /// What the rebuild scans use: the parameter, the processor and RICOCHET_SIMD. There is no AVX2 scan: 4 at a
-    /// time (gathered or loaded one by one) measured no faster than the scalar loop, which waits for the centres.
+    /// What the rebuild scans use: the parameter, the processor and RICOCHET_SIMD (AVX2: places, then
+    /// keepWithinCutoffAvx2; AVX-512: appendWithinAvx512 per cell; scalar otherwise).
     SimdLevel simdLevel_;
     double cutoff2_ = 0, exitRadius2_ = 0, windowMargin_ = 0, cellMargin_ = 0;
     /// Places (passPlacesAvx2): bits per axis (0: none), the unit along each axis, and the squared cutoff a hair

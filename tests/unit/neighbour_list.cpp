@@ -11,6 +11,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -37,6 +38,20 @@ std::unique_ptr<System> sheared(std::uint64_t seed, const std::string& params = 
     spec.alpha = 0.7;
     spec.shearRate = 1;
     spec.seed = seed;
+    auto sys = makeLatticeState(spec);
+    useNeighbourList(*sys, params);
+    return sys;
+}
+
+/// Species A (mass 1, sigma 1) at fraction `fractionA` and `b`, on an FCC lattice of `cells`, with NeighbourList
+/// and its `params`.
+std::unique_ptr<System> mixture(std::array<int, 3> cells, double density, std::uint64_t seed, double fractionA, Species b,
+                                const std::string& params) {
+    LatticeSpec spec;
+    spec.cells = cells;
+    spec.density = density;
+    spec.seed = seed;
+    spec.species = {{Species{"A", 1.0, 1.0}, fractionA}, {b, 1 - fractionA}};
     auto sys = makeLatticeState(spec);
     useNeighbourList(*sys, params);
     return sys;
@@ -131,13 +146,7 @@ BOOST_AUTO_TEST_CASE(sheared_window_end_is_a_rebuild_not_a_wrap) {
 }
 
 BOOST_AUTO_TEST_CASE(mixture_never_overlaps) {
-    LatticeSpec spec;
-    spec.cells = {5, 5, 5};
-    spec.density = 0.6;
-    spec.seed = 4;
-    spec.species = {{Species{"A", 1.0, 1.0}, 0.5}, {Species{"B", 0.3, 0.6}, 0.5}};
-    auto sys = makeLatticeState(spec);
-    useNeighbourList(*sys, ":shell=0.3");
+    auto sys = mixture({5, 5, 5}, 0.6, 4, 0.5, Species{"B", 0.3, 0.6}, ":shell=0.3");
     const double e0 = test::kineticEnergy(*sys);
     runWithoutOverlaps(*sys, 100000, 5);
     BOOST_TEST(std::fabs(test::kineticEnergy(*sys) / e0 - 1) < 1e-10);
@@ -149,13 +158,8 @@ BOOST_AUTO_TEST_CASE(mixture_never_overlaps) {
 // wrongly is a list entry missing here, whether or not that pair would have collided soon.
 BOOST_AUTO_TEST_CASE(rebuilt_lists_hold_every_pair_the_scalar_scan_lists) {
     const std::string dir = test::temporaryDirectory("nl_places");
-    LatticeSpec box;  // rectangular (cells of three widths), a mixture: the cutoff is sigma_max + shell
-    box.cells = {7, 5, 4};
-    box.density = 0.7;
-    box.seed = 9;
-    box.species = {{Species{"A", 1.0, 1.0}, 0.7}, {Species{"B", 0.5, 0.7}, 0.3}};
-    auto rectangular = makeLatticeState(box);
-    useNeighbourList(*rectangular, ":shell=0.4");
+    // Rectangular (cells of three widths), a mixture (the cutoff is sigma_max + shell).
+    auto rectangular = mixture({7, 5, 4}, 0.7, 9, 0.7, Species{"B", 0.5, 0.7}, ":shell=0.4");
     auto cubic = dense(12);
     int checked = 0;
     for (System* sys : {cubic.get(), rectangular.get()}) {
