@@ -135,7 +135,7 @@ public:
         // A scan by places reads i's new centre, not its word in the grid: the grid learns i's new cell after
         // it, when i's block has been asked for with the others (moved first, the word's write waited for that
         // line alone: 300 cycles a rebuild at N = 32 000). Other scans find the cells through the grid.
-        const bool byPlaces = filterBits_ && !straying_;
+        const bool byPlaces = scansByPlaces();
         if (!byPlaces) moveInGrid(i, k);
         appendNearbyCentres(i, k);
         if (byPlaces) moveInGrid(i, k);
@@ -397,7 +397,7 @@ private:
         if (nearby_.size() < room) nearby_.resize(room), kept_.resize(room);
         std::uint32_t* entries = nearby_.data();  // packed: id and image, as the list will hold them
 #ifdef RICOCHET_AVX2
-        if (filterBits_ && !straying_)
+        if (scansByPlaces())
             return lists_.assign(i, kept_.data(), keepWithinCutoffAvx2(i, entries, passPlacesAvx2(blocks, places, cells, entries)));
 #endif
         std::uint32_t found = 0;
@@ -678,6 +678,10 @@ private:
             if (!(c[a] >= shell_ && c[a] <= L[a] - shell_)) axes |= std::uint8_t(1u << a);
         return axes;
     }
+
+    /// Whether a rebuild's scan goes by places (passPlacesAvx2): where they are kept, and while no centre strays
+    /// from its cell (the bound they give assumes each centre inside its own).
+    bool scansByPlaces() const { return filterBits_ && !straying_; }
 
     /// The place of centre c in its cell: per axis, the floor of its position in the cell in units of
     /// width / 2^filterBits_, packed x, y, z from the top (0 without places).
