@@ -107,7 +107,7 @@ public:
     /// Particle i is now in cell c, with `tag` beside it.
     void move(std::uint32_t i, std::uint32_t c, std::uint32_t tag = 0) {
         if (c == cell_[i]) {
-            cells_[std::size_t(c) * stride_ + slot_[i]] = wordOf(i, tag);
+            if (tagBits_) cells_[std::size_t(c) * stride_ + slot_[i]] = wordOf(i, tag);  // without tags nothing changes
             return;
         }
         remove(i);
