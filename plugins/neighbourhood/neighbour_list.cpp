@@ -74,6 +74,8 @@ public:
         cutoff2_ = cutoff * cutoff;
         // A hair inside shell/2, so that rounding in the exit time can never take a particle past it.
         exitRadius2_ = std::pow(0.5 * shell_ * (1 - 1e-9), 2);
+        const Vec3& L = sys_.boundary->length();
+        for (int a = 0; a < 3; ++a) faceHigh_[a] = L[a] - shell_;
         setUpGrid(cutoff);
         placeCentres();
         buildAllLists();
@@ -90,8 +92,9 @@ public:
     void prefetch(std::uint32_t i) const override {
         __builtin_prefetch(lists_.list(i));
         __builtin_prefetch(lists_.list(i) + 16);  // a list's second cache line: ~15 entries, rows not line-aligned
+        // A centre is 24 bytes: one in four spans two lines, and the second was a miss of its own at N = 10^6.
         __builtin_prefetch(&centre_[i]);
-        __builtin_prefetch(&faceAxes_[i]);  // 1 MB at N = 10^6: waited for, it was half of nextEvent's time
+        __builtin_prefetch(reinterpret_cast<const char*>(&centre_[i]) + sizeof(Vec3) - 1);
     }
 
     void prefetchCandidates(std::uint32_t i) const override {
@@ -103,7 +106,9 @@ public:
         double best = exitTime(p, centre_[i]);
         data = kRebuild;
         const Vec3& L = sys_.boundary->length();
-        for (unsigned axes = faceAxes_[i]; axes; axes &= axes - 1) {
+        // The faces are found from the centre, which exitTime has just read: an array of them was one more line
+        // to wait for in each call at N = 10^6 (~2 of a collision's ~48 lines from DRAM).
+        for (unsigned axes = facesWithinReach(centre_[i]); axes; axes &= axes - 1) {
             const int a = __builtin_ctz(axes);
             const double v = p.v[a];
             if (v == 0) continue;
@@ -283,8 +288,6 @@ private:
         }
         decltype(loaded_)().swap(loaded_);  // freed: at N = 10^6 it is tens of MB while the lists are built
         built_ = true;
-        faceAxes_.resize(sys_.size());
-        for (std::uint32_t i = 0; i < sys_.size(); ++i) faceAxes_[i] = facesWithinReach(centre_[i]);
         lastRebuild_ = rebuilt_.empty() ? 0 : *std::max_element(rebuilt_.begin(), rebuilt_.end());
         std::vector<std::uint32_t> member(sys_.size());
         std::vector<std::uint32_t> places(filterBits_ ? sys_.size() : 0);
@@ -671,12 +674,10 @@ private:
     /// leaves its bounding sphere. Along any other axis the sphere, even widened by another shell/2 (a margin
     /// that no rounding of the two times comes near), lies inside the box: the exit comes first, so the face's
     /// crossing time could never be the earliest and nextEvent does not compute it (a division saved).
-    std::uint8_t facesWithinReach(const Vec3& c) const {
-        const Vec3& L = sys_.boundary->length();
-        std::uint8_t axes = 0;
-        for (int a = 0; a < 3; ++a)
-            if (!(c[a] >= shell_ && c[a] <= L[a] - shell_)) axes |= std::uint8_t(1u << a);
-        return axes;
+    unsigned facesWithinReach(const Vec3& c) const {
+        // Without branches: nearly every centre is far from every face, yet which is not is a coin toss.
+        const auto near = [&](int a) { return unsigned(!(c[a] >= shell_ && c[a] <= faceHigh_[a])); };
+        return near(0) | near(1) << 1 | near(2) << 2;
     }
 
     /// Whether a rebuild's scan goes by places (passPlacesAvx2): where they are kept, and while no centre strays
@@ -699,7 +700,6 @@ private:
     /// i's centre is now r, in the cell of coordinates k (set here); the grid is not told (moveInGrid).
     void placeCentre(std::uint32_t i, const Vec3& r, int k[3]) {
         centre_[i] = r;
-        faceAxes_[i] = facesWithinReach(r);
         grid_.coordsOfPosition(r, k);
         noteStraying(i, k);
     }
@@ -752,9 +752,9 @@ private:
     // Per particle (saved): the centre of its bounding sphere, the sequence number of its last rebuild, and
     // its offset window.
     LargeVector<Vec3> centre_;  ///< in huge pages once large: read at random
+    Vec3 faceHigh_ = Vec3::Zero();  ///< per axis, the box length less the shell (facesWithinReach)
     std::vector<std::uint64_t> rebuilt_;
     std::vector<std::int32_t> window_;
-    std::vector<std::uint8_t> faceAxes_;  ///< facesWithinReach(centre) of each particle (not saved: derived)
     std::uint64_t lastRebuild_ = 0;
     std::vector<Saved> loaded_;
     bool built_ = false;
