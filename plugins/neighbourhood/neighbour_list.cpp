@@ -92,9 +92,7 @@ public:
     void prefetch(std::uint32_t i) const override {
         __builtin_prefetch(lists_.list(i));
         __builtin_prefetch(lists_.list(i) + 16);  // a list's second cache line: ~15 entries, rows not line-aligned
-        // A centre is 24 bytes: one in four spans two lines, and the second was a miss of its own at N = 10^6.
-        __builtin_prefetch(&centre_[i]);
-        __builtin_prefetch(reinterpret_cast<const char*>(&centre_[i]) + sizeof(Vec3) - 1);
+        __builtin_prefetch(&centre_[i].r);
     }
 
     void prefetchCandidates(std::uint32_t i) const override {
@@ -103,12 +101,12 @@ public:
 
     double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {
         const Particle& p = sys_.particles[i];
-        double best = exitTime(p, centre_[i]);
+        double best = exitTime(p, centre_[i].r);
         data = kRebuild;
         const Vec3& L = sys_.boundary->length();
         // The faces are found from the centre, which exitTime has just read: an array of them was one more line
         // to wait for in each call at N = 10^6 (~2 of a collision's ~48 lines from DRAM).
-        for (unsigned axes = facesWithinReach(centre_[i]); axes; axes &= axes - 1) {
+        for (unsigned axes = facesWithinReach(centre_[i].r); axes; axes &= axes - 1) {
             const int a = __builtin_ctz(axes);
             const double v = p.v[a];
             if (v == 0) continue;
@@ -135,8 +133,8 @@ public:
         lists_.startRebuild(i);
         int k[3];
         placeCentre(i, p.r, k);
-        rebuilt_[i] = ++lastRebuild_;
-        window_[i] = sliding_ ? currentWindow(now) : 0;
+        centre_[i].rebuilt = ++lastRebuild_;
+        if (sliding_) window_[i] = currentWindow(now);  // all 0 otherwise (a random line less per rebuild)
         // A scan by places reads i's new centre, not its word in the grid: the grid learns i's new cell after
         // it, when i's block has been asked for with the others (moved first, the word's write waited for that
         // line alone: 300 cycles a rebuild at N = 32 000). Other scans find the cells through the grid.
@@ -151,7 +149,7 @@ public:
 
     void saveParticleState(ptree& element) const override {
         addRows(element, "Centres", built_ ? centre_.size() : loaded_.size(), [this](std::size_t i, std::string& out) {
-            out += built_ ? row(centre_[i], rebuilt_[i], window_[i]) : row(loaded_[i].centre, loaded_[i].rebuilt, loaded_[i].window);
+            out += built_ ? row(centre_[i].r, centre_[i].rebuilt, window_[i]) : row(loaded_[i].centre, loaded_[i].rebuilt, loaded_[i].window);
         });
     }
 
@@ -229,7 +227,7 @@ private:
             std::uint8_t image = Candidates::imageOf(entries[k]);
             const int ny = ImageCode::ny(image);
             if (ny != 0) {
-                const int nx = int(std::rint((centre_[i].x() - centre_[j].x() - ny * offset) / Lx));
+                const int nx = int(std::rint((centre_[i].r.x() - centre_[j].r.x() - ny * offset) / Lx));
                 image = ImageCode::pack(nx, ny, ImageCode::nz(image));
             }
             __builtin_prefetch(sys_.particles.data() + j);
@@ -269,17 +267,15 @@ private:
     /// the same system), the positions (a new or edited state: all "rebuilt" at once, sequence 0).
     void placeCentres() {
         if (loaded_.empty() && built_ && centre_.size() == sys_.size())
-            for (std::size_t i = 0; i < sys_.size(); ++i) loaded_.push_back({centre_[i], rebuilt_[i], window_[i]});
+            for (std::size_t i = 0; i < sys_.size(); ++i) loaded_.push_back({centre_[i].r, centre_[i].rebuilt, window_[i]});
         centre_.resize(sys_.size());
-        rebuilt_.assign(sys_.size(), 0);
         window_.assign(sys_.size(), sliding_ ? currentWindow(sys_.now) : 0);
         for (std::uint32_t i = 0; i < sys_.size(); ++i) {
             if (loaded_.empty()) {
-                centre_[i] = sys_.particles[i].r;
+                centre_[i] = Centre{sys_.particles[i].r, 0};
             } else {
-                centre_[i] = loaded_[i].centre;
+                centre_[i] = Centre{loaded_[i].centre, loaded_[i].rebuilt};
                 refuseOutsideTheBox(i);
-                rebuilt_[i] = loaded_[i].rebuilt;
                 window_[i] = loaded_[i].window;
                 if (window_[i] < 0 || window_[i] >= grid_.cells(0))
                     throw InputError("NeighbourList: saved window " + std::to_string(window_[i]) + " of particle " +
@@ -288,14 +284,15 @@ private:
         }
         decltype(loaded_)().swap(loaded_);  // freed: at N = 10^6 it is tens of MB while the lists are built
         built_ = true;
-        lastRebuild_ = rebuilt_.empty() ? 0 : *std::max_element(rebuilt_.begin(), rebuilt_.end());
+        lastRebuild_ = 0;
+        for (const Centre& c : centre_) lastRebuild_ = std::max(lastRebuild_, c.rebuilt);
         std::vector<std::uint32_t> member(sys_.size());
         std::vector<std::uint32_t> places(filterBits_ ? sys_.size() : 0);
         for (std::uint32_t i = 0; i < sys_.size(); ++i) {
             int k[3];
-            grid_.coordsOfPosition(centre_[i], k);
+            grid_.coordsOfPosition(centre_[i].r, k);
             member[i] = std::uint32_t(grid_.index(k[0], k[1], k[2]));
-            if (filterBits_) places[i] = placeOf(centre_[i], k);
+            if (filterBits_) places[i] = placeOf(centre_[i].r, k);
         }
         grid_.fill(member, places);
         straying_ = false;
@@ -304,7 +301,7 @@ private:
 
     /// Whether i (rather than j) decides about the pair: the one rebuilt last; the higher id at a tie.
     bool decides(std::uint32_t i, std::uint32_t j) const {
-        return rebuilt_[i] != rebuilt_[j] ? rebuilt_[i] > rebuilt_[j] : i > j;
+        return centre_[i].rebuilt != centre_[j].rebuilt ? centre_[i].rebuilt > centre_[j].rebuilt : i > j;
     }
 
     void buildAllLists() {
@@ -353,7 +350,7 @@ private:
         // a from i's centre to the cell on side s (0: below, 1: above), less the margin every centre may stray
         // from its cell (see noteStraying); 0 if centres have strayed further (straying_).
         double gap2[3][2];
-        const Vec3& ci = centre_[i];
+        const Vec3& ci = centre_[i].r;
         for (int a = 0; a < 3; ++a) {
             const double w = grid_.width(a);
             const double below = std::max(0.0, ci[a] - k[a] * w - 2 * cellMargin_);
@@ -391,7 +388,7 @@ private:
                     cells += !(gyz + gap[0][dx] > reach2);
                 }
             }
-        const Vec3* centres = centre_.data();
+        const Centre* centres = centre_.data();
         std::uint32_t ends[27];
         // Scratch for 27 full cells (and a vector's tail), so the passes below write through plain pointers (a
         // push_back checked the capacity at every id), and the list is counted in a register and stored once (an
@@ -424,7 +421,7 @@ private:
             for (; s < ends[c]; ++s) {
                 const std::uint32_t j = Candidates::idOf(entries[s]);
                 kept[listed] = entries[s];  // written either way, counted if within the cutoff
-                listed += (j != i) & (squaredNorm(separation(ci, centres[j], nx, ny, nz, L)) < cutoff2_);
+                listed += (j != i) & (squaredNorm(separation(ci, centres[j].r, nx, ny, nz, L)) < cutoff2_);
             }
         }
         lists_.assign(i, kept, listed);
@@ -505,9 +502,9 @@ private:
             }
             return t;
         }();
-        const Vec3& ci = centre_[i];
+        const Vec3& ci = centre_[i].r;
         const Vec3& L = sys_.boundary->length();
-        const double* base = centre_.data()->data();
+        const double* base = centre_.data()->r.data();
         const std::uint32_t padding = Candidates::pack(i, ImageCode::kPrimary);  // i itself: never kept
         for (std::uint32_t s = 0; s < 4; ++s) entries[found + s] = padding;
         const __m256d cx = _mm256_set1_pd(ci.x()), cy = _mm256_set1_pd(ci.y()), cz = _mm256_set1_pd(ci.z());
@@ -521,10 +518,10 @@ private:
         for (std::uint32_t s = 0; s < found; s += 4) {
             const __m128i packed = _mm_loadu_si128(reinterpret_cast<const __m128i*>(entries + s));
             const __m128i ids = _mm_srli_epi32(packed, Candidates::kImageBits);
-            const double* a = base + 3 * std::size_t(std::uint32_t(_mm_cvtsi128_si32(ids)));
-            const double* b = base + 3 * std::size_t(std::uint32_t(_mm_extract_epi32(ids, 1)));
-            const double* e = base + 3 * std::size_t(std::uint32_t(_mm_extract_epi32(ids, 2)));
-            const double* f = base + 3 * std::size_t(std::uint32_t(_mm_extract_epi32(ids, 3)));
+            const double* a = base + 4 * std::size_t(std::uint32_t(_mm_cvtsi128_si32(ids)));
+            const double* b = base + 4 * std::size_t(std::uint32_t(_mm_extract_epi32(ids, 1)));
+            const double* e = base + 4 * std::size_t(std::uint32_t(_mm_extract_epi32(ids, 2)));
+            const double* f = base + 4 * std::size_t(std::uint32_t(_mm_extract_epi32(ids, 3)));
             // (x y z -) of the 4 centres, transposed into one vector per axis (a masked load reads nothing past a
             // centre, so none past the array's end).
             const __m256d ra = _mm256_maskload_pd(a, xyz), rb = _mm256_maskload_pd(b, xyz);
@@ -614,12 +611,12 @@ private:
 #endif
         const std::uint32_t* block = grid_.block(std::size_t(cell));
         const std::uint8_t image = ImageCode::pack(nx, ny, nz);
-        const Vec3& ci = centre_[i];
+        const Vec3& ci = centre_[i].r;
         const Vec3& L = sys_.boundary->length();
         for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
             const std::uint32_t j = grid_.idOf(block[s]);
             if (j == i) continue;
-            Vec3 e = separation(ci, centre_[j], nx, ny, nz, L);
+            Vec3 e = separation(ci, centre_[j].r, nx, ny, nz, L);
             if (sliding_ && ny) e.x() = nearestOverWindow(i, e.x(), ny);
             visit(j, image, squaredNorm(e));
         }
@@ -633,9 +630,9 @@ private:
         const std::uint32_t* block = grid_.block(std::size_t(cell));
         const std::uint32_t count = block[0];
         const std::uint8_t image = ImageCode::pack(nx, ny, nz);
-        const Vec3& ci = centre_[i];
+        const Vec3& ci = centre_[i].r;
         const Vec3& L = sys_.boundary->length();
-        const double* base = centre_.data()->data();
+        const double* base = centre_.data()->r.data();
         const __m512d cx = _mm512_set1_pd(ci.x()), cy = _mm512_set1_pd(ci.y()), cz = _mm512_set1_pd(ci.z());
         const __m512d sx = _mm512_set1_pd(nx ? nx * L.x() : 0.0), sy = _mm512_set1_pd(ny ? ny * L.y() : 0.0),
                       sz = _mm512_set1_pd(nz ? nz * L.z() : 0.0);
@@ -647,7 +644,7 @@ private:
             const __mmask8 loaded = __mmask8((1u << lanes) - 1);
             const __m256i j = _mm256_srl_epi32(_mm256_maskz_loadu_epi32(loaded, block + 1 + k), _mm_cvtsi32_si128(grid_.tagBits()));
             const __mmask8 live = _mm256_mask_cmpneq_epi32_mask(loaded, j, self);
-            const __m256i slot = _mm256_add_epi32(_mm256_slli_epi32(j, 1), j);  // 3 doubles per centre
+            const __m256i slot = _mm256_slli_epi32(j, 2);  // 4 doubles per centre
             const __m512d ex = _mm512_sub_pd(_mm512_sub_pd(cx, _mm512_mask_i32gather_pd(zero, live, slot, base, 8)), sx);
             const __m512d ey = _mm512_sub_pd(_mm512_sub_pd(cy, _mm512_mask_i32gather_pd(zero, live, slot, base + 1, 8)), sy);
             const __m512d ez = _mm512_sub_pd(_mm512_sub_pd(cz, _mm512_mask_i32gather_pd(zero, live, slot, base + 2, 8)), sz);
@@ -699,20 +696,20 @@ private:
 
     /// i's centre is now r, in the cell of coordinates k (set here); the grid is not told (moveInGrid).
     void placeCentre(std::uint32_t i, const Vec3& r, int k[3]) {
-        centre_[i] = r;
+        centre_[i].r = r;
         grid_.coordsOfPosition(r, k);
         noteStraying(i, k);
     }
     void moveInGrid(std::uint32_t i, const int k[3]) {
-        grid_.move(i, std::uint32_t(grid_.index(k[0], k[1], k[2])), placeOf(centre_[i], k));
+        grid_.move(i, std::uint32_t(grid_.index(k[0], k[1], k[2])), placeOf(centre_[i].r, k));
     }
     /// Saved centres are positions of particles inside the box (wrapped): one outside it is an edit gone wrong.
     void refuseOutsideTheBox(std::uint32_t i) const {
         const Vec3& L = sys_.boundary->length();
         for (int a = 0; a < 3; ++a)
-            if (!(centre_[i][a] >= -cellMargin_ && centre_[i][a] <= L[a] + cellMargin_))
+            if (!(centre_[i].r[a] >= -cellMargin_ && centre_[i].r[a] <= L[a] + cellMargin_))
                 throw InputError("NeighbourList: <Centres> row " + std::to_string(i + 1) + ": the centre's " +
-                                 std::string(1, "xyz"[a]) + " = " + formatDouble(centre_[i][a]) + " lies outside the box [0, " +
+                                 std::string(1, "xyz"[a]) + " = " + formatDouble(centre_[i].r[a]) + " lies outside the box [0, " +
                                  formatDouble(L[a]) + "]");
     }
     /// A centre may lie outside its cell by rounding (cellOfPosition clamps and floors); leaving out cells
@@ -726,7 +723,7 @@ private:
     /// The same, for i's centre in the cell of coordinates k.
     void noteStraying(std::uint32_t i, const int k[3]) {
         for (int a = 0; a < 3; ++a) {
-            const double w = grid_.width(a), x = centre_[i][a];
+            const double w = grid_.width(a), x = centre_[i].r[a];
             if (!(x >= k[a] * w - cellMargin_ && x <= (k[a] + 1) * w + cellMargin_)) straying_ = true;
         }
     }
@@ -751,9 +748,15 @@ private:
     bool sliding_ = false;
     // Per particle (saved): the centre of its bounding sphere, the sequence number of its last rebuild, and
     // its offset window.
-    LargeVector<Vec3> centre_;  ///< in huge pages once large: read at random
+    /// A list's centre and the sequence number of its last rebuild, 32 bytes: a centre alone (24) spanned two
+    /// lines one time in four, and the sequence number, written at each rebuild, was a line of its own.
+    struct alignas(32) Centre {
+        Vec3 r;
+        std::uint64_t rebuilt;
+    };
+    static_assert(sizeof(Centre) == 32, "two centres to a cache line, none across two");
+    LargeVector<Centre> centre_;  ///< in huge pages once large: read at random
     Vec3 faceHigh_ = Vec3::Zero();  ///< per axis, the box length less the shell (facesWithinReach)
-    std::vector<std::uint64_t> rebuilt_;
     std::vector<std::int32_t> window_;
     std::uint64_t lastRebuild_ = 0;
     std::vector<Saved> loaded_;
