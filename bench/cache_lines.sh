@@ -9,6 +9,7 @@
 #   bench/cache_lines.sh [path/to/ricochet_bench] [ricochet_bench options...]
 #   LL_KIB=8192 bench/cache_lines.sh build/bench/ricochet_bench --cells 63 --phi 0.45 --equilibrate 1 --collisions 1 --per-particle
 set -euo pipefail
+case "${1:-}" in -h|--help) sed -n '2,10p' "$0"; exit 0 ;; esac
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bench="${1:-$root/build/bench/ricochet_bench}"; [ $# -gt 0 ] && shift
 [ $# -gt 0 ] || set -- --cells 20 --phi 0.45 --equilibrate 1 --collisions 10 --per-particle
