@@ -74,8 +74,6 @@ public:
         cutoff2_ = cutoff * cutoff;
         // A hair inside shell/2, so that rounding in the exit time can never take a particle past it.
         exitRadius2_ = std::pow(0.5 * shell_ * (1 - 1e-9), 2);
-        const Vec3& L = sys_.boundary->length();
-        for (int a = 0; a < 3; ++a) faceHigh_[a] = L[a] - shell_;
         setUpGrid(cutoff);
         placeCentres();
         buildAllLists();
@@ -673,7 +671,8 @@ private:
     /// crossing time could never be the earliest and nextEvent does not compute it (a division saved).
     unsigned facesWithinReach(const Vec3& c) const {
         // Without branches: nearly every centre is far from every face, yet which is not is a coin toss.
-        const auto near = [&](int a) { return unsigned(!(c[a] >= shell_ && c[a] <= faceHigh_[a])); };
+        const Vec3& L = sys_.boundary->length();
+        const auto near = [&](int a) { return unsigned(!(c[a] >= shell_ && c[a] <= L[a] - shell_)); };
         return near(0) | near(1) << 1 | near(2) << 2;
     }
 
@@ -756,7 +755,6 @@ private:
     };
     static_assert(sizeof(Centre) == 32, "two centres to a cache line, none across two");
     LargeVector<Centre> centre_;  ///< in huge pages once large: read at random
-    Vec3 faceHigh_ = Vec3::Zero();  ///< per axis, the box length less the shell (facesWithinReach)
     std::vector<std::int32_t> window_;
     std::uint64_t lastRebuild_ = 0;
     std::vector<Saved> loaded_;
