@@ -3,9 +3,11 @@
 // that costs depends only on where those lines live, L1, L2, L3 or DRAM, and that is set by N. This program
 // measures it: a chase through a random cyclic permutation of cache lines (each load's address comes from the
 // previous load, so nothing overlaps: the latency), and 8, 16 and 32 such chases interleaved (the processor
-// overlaps independent misses: the cost per access when there is that much parallelism to find). The arrays
-// are in huge pages like the simulation's own large arrays, so the figures include no more TLB misses than a
-// run has.
+// overlaps independent misses: the cost per access when there is that much parallelism to find), and last
+// random lines whose addresses are all known in advance, each asked for (prefetched) 64 loads before it is read:
+// the most random lines per second that one core gets from each level, whatever a program does, and so the
+// floor under the cost of a collision that needs a given number of lines from there. The arrays are in huge
+// pages like the simulation's own large arrays, so the figures include no more TLB misses than a run has.
 //
 //   memory_latency [--min-kib K] [--max-mib M] [--seed S]
 #include "ricochet/huge_pages.hpp"
@@ -61,14 +63,36 @@ double chase(const ricochet::LargeVector<Line>& lines, std::uint64_t steps) {
     return seconds(start, end) * 1e9 / double(steps * std::uint64_t(Chains));
 }
 
+/// Nanoseconds per load of `steps` random lines whose indices are known in advance: each is prefetched
+/// `kPrefetchDistance` loads before it is read, so nothing waits but the memory's own throughput.
+double prefetchedStream(const ricochet::LargeVector<Line>& lines, std::uint64_t steps, std::uint64_t seed) {
+    constexpr std::size_t kPrefetchDistance = 64;
+    std::vector<std::uint32_t> order(steps + kPrefetchDistance);
+    std::mt19937_64 rng(seed + 1);
+    std::uniform_int_distribution<std::uint32_t> pick(0, std::uint32_t(lines.size() - 1));
+    for (auto& k : order) k = pick(rng);
+    const Line* base = lines.data();
+    std::uint32_t sum = 0;
+    const auto start = std::chrono::steady_clock::now();
+    for (std::uint64_t s = 0; s < steps; ++s) {
+        __builtin_prefetch(base + order[s + kPrefetchDistance]);
+        sum += base[order[s]].next;
+    }
+    const auto end = std::chrono::steady_clock::now();
+    volatile std::uint32_t sink = sum;
+    (void)sink;
+    return seconds(start, end) * 1e9 / double(steps);
+}
+
 void usage() {
     std::puts(
         "memory_latency: nanoseconds per random cache-line load, by working-set size\n"
         "  --min-kib K   smallest working set, KiB (default 16)\n"
         "  --max-mib M   largest working set, MiB (default 512)\n"
         "  --seed S      of the random permutation (default 1)\n"
-        "Prints one row per size: ns per dependent load (latency), and ns per load with 8, 16 and 32 independent\n"
-        "chains (how many misses the processor keeps in flight: the floor under ~60 lines per collision).");
+        "Prints one row per size: ns per dependent load (latency); ns per load with 8, 16 and 32 independent\n"
+        "chains (how many misses the processor keeps in flight); and ns per load of random lines each prefetched\n"
+        "64 loads ahead (the core's throughput for random lines: the floor under a collision's lines from there).");
 }
 
 }  // namespace
@@ -99,7 +123,7 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    std::printf("# working_set_kib  ns_per_dependent_load  ns_per_load_8_chains  16_chains  32_chains\n");
+    std::printf("# working_set_kib  ns_per_dependent_load  ns_per_load_8_chains  16_chains  32_chains  prefetched\n");
     for (std::uint64_t bytes = minKib << 10; bytes <= (maxMib << 20); bytes *= 2) {
         ricochet::LargeVector<Line> lines(bytes / sizeof(Line));
         linkRandomCycle(lines, seed);
@@ -108,7 +132,9 @@ int main(int argc, char** argv) {
         chase<1>(lines, lines.size());  // warm: the set is where it will be during the timing
         const double latency = chase<1>(lines, steps);
         const double eight = chase<8>(lines, steps), sixteen = chase<16>(lines, steps), many = chase<32>(lines, steps);
-        std::printf("%10llu  %8.2f  %8.2f  %8.2f  %8.2f\n", (unsigned long long)(bytes >> 10), latency, eight, sixteen, many);
+        const double prefetched = prefetchedStream(lines, steps, seed);
+        std::printf("%10llu  %8.2f  %8.2f  %8.2f  %8.2f  %8.2f\n", (unsigned long long)(bytes >> 10), latency, eight, sixteen,
+                    many, prefetched);
         std::fflush(stdout);
     }
     return 0;

@@ -34,6 +34,7 @@ Scheduler::Scheduler(System& system) : sys_(system) {
     for (auto& o : sys_.outputs) {
         if (o->hooks() & Output::Collisions) collisionHooks_.push_back(o.get());
         if (o->hooks() & Output::Samples) sampleHooks_.push_back(o.get());
+        if (o->hooks() & Output::Prefetches) prefetchHooks_.push_back(o.get());
     }
     // Rebasing is O(N); every 64 N events it costs under 2 % of one event each.
     rebaseEvery_ = 64 * std::max<std::uint64_t>(sys_.size(), 1024);
@@ -149,6 +150,7 @@ void Scheduler::prefetchAhead(std::uint32_t i) {
         __builtin_prefetch(&sys_.particles[e.partner]);
         sys_.neighbourhood->prefetch(e.partner);
         queue_.prefetchNode(e.partner);
+        for (const Output* o : prefetchHooks_) o->prefetch(k), o->prefetch(e.partner);
     });
     // The partner's candidates, unless the partner has moved on (a stale event: it will not predict now). Its
     // record was asked for two buckets ago.

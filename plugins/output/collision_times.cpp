@@ -58,7 +58,12 @@ public:
         out.set("n", nText_).set("range", range_).set("bins", bins_).set("fine_range", fineRange_)
             .set("fine_bins", fineBins_).set("csv_prefix", csvPrefix_);
     }
-    unsigned hooks() const override { return Collisions; }
+    unsigned hooks() const override { return Collisions | Prefetches; }
+    /// Each particle's ring and count are read at random at its collisions: asked for a few events ahead.
+    void prefetch(std::uint32_t i) const override {
+        __builtin_prefetch(times_.data() + std::size_t(i) * ring_, 1);
+        __builtin_prefetch(counts_.data() + i, 1);
+    }
 
     void onRunStart(double now, const RunInfo&) override {
         reset();

@@ -46,8 +46,9 @@ public:
         if (tau <= 0) return;
         Mat3 integral = Mat3::Zero();
         sys_.dynamics->advanceKinetic(K_, tau, integral);
-        for (int k = 0; k < 9; ++k) stats_[kKinetic + k] += integral.data()[k];
-        stats_[kDuration] += tau;
+        double* s = stats_.sums();
+        for (int k = 0; k < 9; ++k) s[kKinetic + k] += integral.data()[k];
+        s[kDuration] += tau;
         lastTime_ = t;
     }
 
@@ -59,11 +60,12 @@ public:
         const double mi = sys_.species[pi.species].mass, mj = sys_.species[pj.species].mass;
         const Vec3 Vi0 = dyn.peculiar(c.viBefore, pi.r), Vi1 = dyn.peculiar(c.viAfter, pi.r);
         const Vec3 Vj0 = dyn.peculiar(c.vjBefore, pj.r), Vj1 = dyn.peculiar(c.vjAfter, pj.r);
-        K_ += mi * (Vi1 * Vi1.transpose() - Vi0 * Vi0.transpose()) + mj * (Vj1 * Vj1.transpose() - Vj0 * Vj0.transpose());
-        const Mat3 virial = c.rij * c.impulse.transpose();
-        for (int k = 0; k < 9; ++k) stats_[kVirial + k] += virial.data()[k];
-        stats_[kCollisions] += 1;
-        stats_[kEnergyLoss] += c.energyLoss;
+        addKineticChange(mi, Vi0, Vi1, mj, Vj0, Vj1);
+        double* s = stats_.sums();
+        for (int b = 0; b < 3; ++b)
+            for (int a = 0; a < 3; ++a) s[kVirial + 3 * b + a] += c.rij[a] * c.impulse[b];  // r_ij J^T, column-major
+        s[kCollisions] += 1;
+        s[kEnergyLoss] += c.energyLoss;
         endFlight(c.i, Vi0, c.time);
         endFlight(c.j, Vj0, c.time);
         if (++inBlock_ >= blockSize_) {
@@ -72,6 +74,10 @@ public:
             K_ = sys_.kineticTensor(c.time);
         }
     }
+
+    /// The flights' starts are read at random: one line each from beyond L2 at N = 32 000, which the collision
+    /// waited for (half its time) until the look-ahead asked for them.
+    void prefetch(std::uint32_t i) const { __builtin_prefetch(flightStart_.data() + i, 1); }
 
     void reset() { stats_.clear(); }
     const BlockAverage& blocks() const { return stats_; }
@@ -97,11 +103,23 @@ public:
     }
 
 private:
+    /// K += m_i (V_i1 V_i1^T - V_i0 V_i0^T) + m_j (...), six elements computed and mirrored: the same bits as
+    /// the 3 x 3 expression (a product commutes exactly), which Eigen left as a loop of ~200 instructions.
+    void addKineticChange(double mi, const Vec3& Vi0, const Vec3& Vi1, double mj, const Vec3& Vj0, const Vec3& Vj1) {
+        for (int b = 0; b < 3; ++b)
+            for (int a = b; a < 3; ++a) {
+                const double d = mi * (Vi1[a] * Vi1[b] - Vi0[a] * Vi0[b]) + mj * (Vj1[a] * Vj1[b] - Vj0[a] * Vj0[b]);
+                K_(a, b) += d;
+                if (a != b) K_(b, a) += d;
+            }
+    }
+
     void endFlight(std::uint32_t i, const Vec3& V, double t) {
         double& begin = flightStart_[i];
         if (!std::isnan(begin)) {
-            stats_[kPath] += sys_.dynamics->flightLength(V, t - begin);
-            stats_[kFlights] += 1;
+            double* s = stats_.sums();
+            s[kPath] += sys_.dynamics->flightLength(V, t - begin);
+            s[kFlights] += 1;
         }
         begin = t;
     }

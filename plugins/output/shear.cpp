@@ -36,7 +36,8 @@ public:
     void save(ConfigWriter& out) const override {
         out.set("block_collisions", block_).set("steady_tolerance", tolerance_);
     }
-    unsigned hooks() const override { return Collisions; }
+    unsigned hooks() const override { return Collisions | Prefetches; }
+    void prefetch(std::uint32_t i) const override { flow_.prefetch(i); }
 
     void onRunStart(double now, const RunInfo&) override { flow_.start(now, std::uint64_t(block_)); }
     void onRebase(double shift) override { flow_.rebase(shift); }

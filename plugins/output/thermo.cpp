@@ -21,7 +21,8 @@ public:
 
     const PluginSchema& schema() const override { return describe(); }
     void save(ConfigWriter& out) const override { out.set("block_collisions", block_); }
-    unsigned hooks() const override { return Collisions; }
+    unsigned hooks() const override { return Collisions | Prefetches; }
+    void prefetch(std::uint32_t i) const override { flow_.prefetch(i); }
 
     void onRunStart(double now, const RunInfo&) override {
         flow_.start(now, std::uint64_t(block_));

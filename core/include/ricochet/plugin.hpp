@@ -260,8 +260,14 @@ struct RunInfo {
 /// Measures and reports. Hooks that a plugin does not ask for are never called.
 class Output : public Plugin {
 public:
-    enum Hook : unsigned { Collisions = 1, Samples = 2 };
+    /// Prefetches: the output keeps per-particle state that onCollision reads at random, and asks for it in
+    /// prefetch() (an output without the hook is never called there: it costs the look-ahead nothing).
+    enum Hook : unsigned { Collisions = 1, Samples = 2, Prefetches = 4 };
     virtual unsigned hooks() const = 0;
+    /// With the Prefetches hook: particle i may collide a few events from now (the scheduler's look-ahead calls
+    /// this for both particles of each pair event two buckets ahead). Only prefetch instructions belong here:
+    /// the event may still turn out stale.
+    virtual void prefetch(std::uint32_t /*i*/) const {}
     virtual void onRunStart(double /*now*/, const RunInfo&) {}
     virtual void onCollision(const CollisionRecord&) {}
     /// Interval for the Samples hook (local time); particles are read with positionAt(now), not moved.

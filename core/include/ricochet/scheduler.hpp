@@ -86,6 +86,7 @@ private:
     Candidates candidates_;
     std::vector<Output*> collisionHooks_;
     std::vector<Output*> sampleHooks_;
+    std::vector<const Output*> prefetchHooks_;
     std::vector<double> nextSample_;
     std::vector<std::uint32_t> changed_;
     std::size_t nextSystem_ = SIZE_MAX;
