@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 
 namespace ricochet {
 
@@ -16,6 +17,19 @@ volatile std::sig_atomic_t gStopRequested = 0;
 std::uint64_t nextMultiple(std::uint64_t n, std::uint64_t step) { return (n / step + 1) * step; }
 std::string gStopReason;
 using Clock = std::chrono::steady_clock;
+
+/// Whether the look-ahead spreads its requests (Scheduler::drainCandidatePrefetches): from a size of the
+/// particles' records, or as the environment variable RICOCHET_SPREAD_PREFETCHES (on, off) says, so that
+/// both ways can be timed, and tested, at any size.
+bool spreadsPrefetchesAt(std::size_t particles) {
+    if (const char* force = std::getenv("RICOCHET_SPREAD_PREFETCHES")) {
+        const std::string value = force;
+        if (value == "on") return true;
+        if (value == "off") return false;
+        throw InputError("environment variable RICOCHET_SPREAD_PREFETCHES = '" + value + "': expected on or off");
+    }
+    return particles * sizeof(Particle) >= Scheduler::kSpreadFromBytes;
+}
 }  // namespace
 
 void Scheduler::requestStop() { gStopRequested = 1; }
@@ -40,6 +54,7 @@ Scheduler::Scheduler(System& system) : sys_(system) {
     rebaseEvery_ = 64 * std::max<std::uint64_t>(sys_.size(), 1024);
     nextRebase_ = nextMultiple(sys_.events, rebaseEvery_);
     streams_ = sys_.dynamics->streams();
+    spreadPrefetches_ = spreadsPrefetchesAt(sys_.size());
     sys_.neighbourhood->build();
     // The scheduler owns the pending events while it lives; exportEvents() hands them back.
     if (sys_.pendingEvents.size() == sys_.size()) restoreEvents();
@@ -115,6 +130,7 @@ void Scheduler::exportEvents() {
 }
 
 void Scheduler::predict(std::uint32_t i) {
+    drainCandidatePrefetches();
     if (streams_) sys_.particles[i].streamTo(sys_.now);
     // Candidates first: a neighbourhood may prefetch the partners' records, which then arrive while the
     // particle's own next event is computed.
@@ -145,7 +161,7 @@ void Scheduler::prefetchAhead(std::uint32_t i) {
         sys_.neighbourhood->prefetch(k);
     });
     queue_.visitAhead(nearAhead_, kNearBuckets, 8, [&](std::uint32_t k, const ScheduledEvent& e) {
-        sys_.neighbourhood->prefetchCandidates(k);
+        prefetchCandidatesSoon(k);
         if (e.kind != PendingEvent::Pair) return;
         __builtin_prefetch(&sys_.particles[e.partner]);
         sys_.neighbourhood->prefetch(e.partner);
@@ -158,6 +174,29 @@ void Scheduler::prefetchAhead(std::uint32_t i) {
     if (e.kind == PendingEvent::Pair && sys_.particles[e.partner].count == e.partnerCount) {
         sys_.neighbourhood->prefetchCandidates(e.partner);
         queue_.prefetchUnlink(e.partner);
+    }
+    drainCandidatePrefetches();
+}
+
+void Scheduler::prefetchCandidatesSoon(std::uint32_t k) {
+    if (!spreadPrefetches_) return sys_.neighbourhood->prefetchCandidates(k);
+    if (soonCount_ == kSoonSlots) {  // full: the oldest all at once
+        const SoonCandidates& s = soon_[soonFirst_];
+        sys_.neighbourhood->prefetchSomeCandidates(s.id, s.from, UINT32_MAX);
+        soonFirst_ = (soonFirst_ + 1) % kSoonSlots, --soonCount_;
+    }
+    soon_[(soonFirst_ + soonCount_++) % kSoonSlots] = {k, 0};
+}
+
+void Scheduler::drainCandidatePrefetches() {
+    std::uint32_t budget = kSpreadStep;
+    while (budget && soonCount_) {
+        SoonCandidates& s = soon_[soonFirst_];
+        const std::uint32_t n = sys_.neighbourhood->prefetchSomeCandidates(s.id, s.from, budget);
+        const std::uint32_t asked = std::min(budget, n > s.from ? n - s.from : 0u);
+        s.from += asked;
+        budget -= asked;
+        if (s.from >= n) soonFirst_ = (soonFirst_ + 1) % kSoonSlots, --soonCount_;
     }
 }
 

@@ -96,6 +96,11 @@ public:
     void prefetchCandidates(std::uint32_t i) const override {
         prefetchRecords(lists_.list(i), lists_.length(i), sys_.particles.data());
     }
+    std::uint32_t prefetchSomeCandidates(std::uint32_t i, std::uint32_t from, std::uint32_t count) const override {
+        const std::uint32_t n = lists_.length(i);
+        if (from < n) prefetchRecords(lists_.list(i) + from, std::min(count, n - from), sys_.particles.data());
+        return n;
+    }
 
     double nextEvent(std::uint32_t i, double now, std::uint32_t& data) const override {
         const Particle& p = sys_.particles[i];

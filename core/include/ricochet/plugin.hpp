@@ -229,6 +229,13 @@ public:
     /// The second step of the same hint, an event or two later: what prefetch(i) fetched (i's candidates) may
     /// now be read, and the candidates' records fetched.
     virtual void prefetchCandidates(std::uint32_t /*i*/) const {}
+    /// The same for candidates [from, from + count) of i only, so that a large system's look-ahead can spread
+    /// its requests over an event (Scheduler::drainCandidatePrefetches). Returns how many candidates i has; 0
+    /// means that this neighbourhood asked for all of them at once (the default, for from == 0).
+    virtual std::uint32_t prefetchSomeCandidates(std::uint32_t i, std::uint32_t from, std::uint32_t /*count*/) const {
+        if (from == 0) prefetchCandidates(i);
+        return 0;
+    }
 };
 
 // ---------------------------------------------------------------------------------------------------------

@@ -34,7 +34,13 @@ struct Progress {
 
 class Scheduler {
 public:
+    /// From this size of the particles' records on, the look-ahead spreads its requests for candidates'
+    /// records over each event (see soon_ below; RICOCHET_SPREAD_PREFETCHES=on|off overrides).
+    static constexpr std::size_t kSpreadFromBytes = std::size_t(8) << 20;
+
     explicit Scheduler(System& system);
+    /// Whether the look-ahead spreads its requests for candidates' records over each event (kSpreadFromBytes).
+    bool spreadsPrefetches() const { return spreadPrefetches_; }
 
     /// Runs until the stop condition (stop.collisions more collisions, or the absolute time stop.time).
     /// Calling it again continues the same run: statistics go on, so a run in chunks equals a run in one go.
@@ -72,6 +78,8 @@ private:
     void rebase();
     bool executeParticleEvent(std::uint32_t i);
     void prefetchAhead(std::uint32_t i);
+    void prefetchCandidatesSoon(std::uint32_t k);
+    void drainCandidatePrefetches();
     void executeSystemEvent(std::size_t k);
     void updateNextSystemEvent();
 
@@ -83,6 +91,18 @@ private:
     EventQueue<ScheduledEvent>::LookAhead nodesAhead_, farAhead_, nearAhead_;
     static constexpr std::uint32_t kNodeBuckets = 6, kFarBuckets = 4, kNearBuckets = 2;
     static constexpr std::uint32_t kPredictAhead = 8;  ///< particles ahead, in predictEvery and predictEach
+    /// Where the particles' records outgrow the last cache (from kSpreadFromBytes of them), the look-ahead's
+    /// requests for candidates' records are queued here and asked for kSpreadStep at a time, at the end of the
+    /// look-ahead and at the start of each prediction, instead of ~30 at once. A burst beyond the ~12 misses a
+    /// core keeps in flight stalls it until they return. +5-9 % at N = 10^6; at 32 000, whose records come
+    /// from L3, spreading them costs 3-5 %, so it is off there (doc/performance.md, session 14).
+    struct SoonCandidates {
+        std::uint32_t id, from;
+    };
+    static constexpr std::uint32_t kSoonSlots = 8, kSpreadStep = 8;
+    SoonCandidates soon_[kSoonSlots];
+    std::uint32_t soonFirst_ = 0, soonCount_ = 0;
+    bool spreadPrefetches_ = false;
     Candidates candidates_;
     std::vector<Output*> collisionHooks_;
     std::vector<Output*> sampleHooks_;
