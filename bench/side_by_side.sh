@@ -3,6 +3,9 @@
 # round. On a shared machine whose speed drifts by 2x within minutes, both runs of a round see the same
 # moment, so the ratio NEW/OLD of a round is far steadier than either rate; the median of the ratios and its
 # quartiles are printed (an A/A run of this script: median 1.000, quartiles 0.98-1.01). Needs 2 cores.
+# Where the two cores themselves run at different speeds (seen in session 14: up to 1.5x), the ratios alternate
+# with the cores; so each pair of rounds, which swaps them, is also reduced to its geometric mean, and the
+# median of those is printed too: that figure cancels a steady difference between the cores.
 #
 #   bench/side_by_side.sh OLD_BUILD NEW_BUILD ROUNDS [ricochet_bench options...]
 #   bench/side_by_side.sh /tmp/base/build build 12 --cells 20 --phi 0.45 --collisions 10 --per-particle --repeat 2 --no-output
@@ -12,7 +15,7 @@
 # are put in the environment of each side: one build against itself on two vector paths is
 #   OLD_ENV=RICOCHET_SIMD=off NEW_ENV=RICOCHET_SIMD=avx2 bench/side_by_side.sh build build 12 --cells 20 ...
 set -euo pipefail
-[ $# -ge 3 ] || { sed -n '2,13p' "$0"; exit 2; }
+[ $# -ge 3 ] || { sed -n '2,16p' "$0"; exit 2; }
 old="$1/bench/ricochet_bench"; new="$2/bench/ricochet_bench"; rounds="$3"; shift 3
 for b in "$old" "$new"; do [ -x "$b" ] || { echo "side_by_side: no $b (build it first)"; exit 2; }; done
 command -v taskset > /dev/null || { echo "side_by_side: needs taskset (util-linux)"; exit 2; }
@@ -31,3 +34,8 @@ done
 sort -g "$work/ratios" | awk '{ x[NR] = $1 } END {
   upper = int(3 * NR / 4); if (upper < 1) upper = 1
   printf "new/old: median %.3f, quartiles %.3f-%.3f (%d rounds)\n", x[int((NR + 1) / 2)], x[int(NR / 4) + 1], x[upper], NR }'
+awk 'NR % 2 == 1 { a = $1 } NR % 2 == 0 { print sqrt(a * $1) }' "$work/ratios" | sort -g | awk '{ x[NR] = $1 } END {
+  if (NR == 0) exit
+  upper = int(3 * NR / 4); if (upper < 1) upper = 1
+  printf "new/old, pairs of rounds with the cores swapped: median %.3f, quartiles %.3f-%.3f (%d pairs)\n",
+         x[int((NR + 1) / 2)], x[int(NR / 4) + 1], x[upper], NR }'
