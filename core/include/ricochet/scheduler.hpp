@@ -94,8 +94,8 @@ private:
     /// Where the particles' records outgrow the last cache (from kSpreadFromBytes of them), the look-ahead's
     /// requests for candidates' records are queued here and asked for kSpreadStep at a time, at the end of the
     /// look-ahead and at the start of each prediction, instead of ~30 at once. A burst beyond the ~12 misses a
-    /// core keeps in flight stalls it until they return. +5-9 % at N = 10^6; at 32 000, whose records come
-    /// from L3, spreading them costs 3-5 %, so it is off there (doc/performance.md, session 14).
+    /// core keeps in flight stalls it until they return. +4-7 % at N = 10^6; at 32 000, whose records come
+    /// from L3, spreading them costs 11 %, so it is off there (doc/performance.md, session 14).
     struct SoonCandidates {
         std::uint32_t id, from;
     };
