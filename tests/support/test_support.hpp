@@ -5,6 +5,7 @@
 #include "ricochet/state_file.hpp"
 #include "ricochet/system.hpp"
 
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +32,15 @@ std::string firstDifference(const std::string& a, const std::string& b);
 void runAndExport(System& system, const StopCondition& stop);
 /// Collisions-only stop condition.
 StopCondition collisions(std::uint64_t n);
+
+/// Sets an environment variable (RICOCHET_SIMD, RICOCHET_SPREAD_PREFETCHES) for the object's lifetime.
+struct ScopedEnv {
+    std::string name;
+    ScopedEnv(std::string n, const std::string& value) : name(std::move(n)) { setenv(name.c_str(), value.c_str(), 1); }
+    ~ScopedEnv() { unsetenv(name.c_str()); }
+    ScopedEnv(const ScopedEnv&) = delete;
+    ScopedEnv& operator=(const ScopedEnv&) = delete;
+};
 
 /// Runs make()'s system in pieces of the given numbers of collisions, each saved to dir/name.K.xml and the next
 /// loaded from it; returns the last file's bytes, to compare with a run in one piece.

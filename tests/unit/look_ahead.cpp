@@ -17,13 +17,6 @@ using namespace ricochet;
 
 namespace {
 
-/// Sets an environment variable for the lifetime of the object.
-struct ScopedEnv {
-    std::string name;
-    ScopedEnv(const std::string& n, const std::string& value) : name(n) { setenv(n.c_str(), value.c_str(), 1); }
-    ~ScopedEnv() { unsetenv(name.c_str()); }
-};
-
 std::unique_ptr<System> scene(const std::string& neighbourhood, double shearRate) {
     LatticeSpec spec;
     spec.cells = shearRate > 0 ? std::array<int, 3>{12, 3, 3} : std::array<int, 3>{6, 6, 6};
@@ -37,7 +30,7 @@ std::unique_ptr<System> scene(const std::string& neighbourhood, double shearRate
 
 /// The particles after `collisions`, as the text a state file would hold.
 std::string particlesAfter(const std::string& spread, const std::string& neighbourhood, double shearRate) {
-    ScopedEnv env("RICOCHET_SPREAD_PREFETCHES", spread);
+    test::ScopedEnv env("RICOCHET_SPREAD_PREFETCHES", spread);
     auto sys = scene(neighbourhood, shearRate);
     test::runAndExport(*sys, test::collisions(30000));
     std::string text;
@@ -69,7 +62,7 @@ BOOST_AUTO_TEST_CASE(large_systems_spread_small_ones_do_not_unless_told) {
     auto small = scene("NeighbourList", 0);  // N = 864
     BOOST_TEST(!Scheduler(*small).spreadsPrefetches());
     {
-        ScopedEnv env("RICOCHET_SPREAD_PREFETCHES", "on");
+        test::ScopedEnv env("RICOCHET_SPREAD_PREFETCHES", "on");
         BOOST_TEST(Scheduler(*small).spreadsPrefetches());
     }
     LatticeSpec spec;
@@ -78,12 +71,12 @@ BOOST_AUTO_TEST_CASE(large_systems_spread_small_ones_do_not_unless_told) {
     auto large = makeLatticeState(spec);
     BOOST_TEST(large->size() * sizeof(Particle) >= Scheduler::kSpreadFromBytes);
     BOOST_TEST(Scheduler(*large).spreadsPrefetches());
-    ScopedEnv env("RICOCHET_SPREAD_PREFETCHES", "off");
+    test::ScopedEnv env("RICOCHET_SPREAD_PREFETCHES", "off");
     BOOST_TEST(!Scheduler(*large).spreadsPrefetches());
 }
 
 BOOST_AUTO_TEST_CASE(a_bad_value_is_refused) {
-    ScopedEnv env("RICOCHET_SPREAD_PREFETCHES", "maybe");
+    test::ScopedEnv env("RICOCHET_SPREAD_PREFETCHES", "maybe");
     auto sys = scene("NeighbourList", 0);
     BOOST_CHECK_THROW(Scheduler scheduler(*sys), InputError);
 }

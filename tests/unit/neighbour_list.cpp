@@ -170,9 +170,10 @@ BOOST_AUTO_TEST_CASE(rebuilt_lists_hold_every_pair_the_scalar_scan_lists) {
         }
         const std::string file = dir + "/state" + std::to_string(checked++) + ".xml";
         saveState(*sys, file);
-        setenv("RICOCHET_SIMD", "off", 1);  // read when the plugins are made, by loadState
-        auto scalar = loadState(file);
-        unsetenv("RICOCHET_SIMD");
+        auto scalar = [&] {
+            const test::ScopedEnv cap("RICOCHET_SIMD", "off");  // read when the plugins are made, by loadState
+            return loadState(file);
+        }();
         scalar->neighbourhood->build();
         std::size_t differing = 0;
         for (std::uint32_t i = 0; i < sys->size(); ++i) {

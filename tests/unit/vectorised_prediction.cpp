@@ -29,9 +29,8 @@ std::unique_ptr<System> make(const LatticeSpec& spec, const std::string& interac
 }
 
 /// RICOCHET_SIMD set for the life of the object (the plugins read it when they are made).
-struct SimdCap {
-    explicit SimdCap(const char* level) { setenv("RICOCHET_SIMD", level, 1); }
-    ~SimdCap() { unsetenv("RICOCHET_SIMD"); }
+struct SimdCap : test::ScopedEnv {
+    explicit SimdCap(const char* level) : test::ScopedEnv("RICOCHET_SIMD", level) {}
 };
 
 /// The vector levels this processor has.
