@@ -9,6 +9,7 @@ add_library(ricochet_core SHARED
   src/system.cpp
   src/scheduler.cpp
   src/block_average.cpp
+  src/stationarity.cpp
   src/text_util.cpp
   src/diagnostics.cpp
   src/registry.cpp
@@ -30,7 +31,7 @@ set_target_properties(ricochet_core PROPERTIES OUTPUT_NAME ricochet_core EXPORT_
 # diagnostics, the plugin loader) are not installed.
 set(RICOCHET_PUBLIC_HEADERS
   plugin_api.hpp plugin_abi.hpp plugin.hpp particle.hpp system.hpp params.hpp registry.hpp results.hpp
-  block_average.hpp errors.hpp text_util.hpp huge_pages.hpp row_text.hpp)
+  block_average.hpp stationarity.hpp errors.hpp text_util.hpp huge_pages.hpp row_text.hpp)
 list(TRANSFORM RICOCHET_PUBLIC_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/include/ricochet/)
 install(FILES ${RICOCHET_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ricochet)
 install(TARGETS ricochet_core EXPORT RicochetTargets

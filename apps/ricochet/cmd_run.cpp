@@ -62,6 +62,22 @@ Scheduler startScheduler(System& system, const std::string& input) {
     }
 }
 
+/// Which part of the run the averages cover, and whether it was a steady state.
+void printWindow(const Results& results) {
+    const auto* steady = results.find("steady_state");
+    const auto* averaged = results.find("averaged_collisions");
+    if (!steady || !averaged) return;
+    const auto* discarded = results.find("discarded_collisions");
+    const auto* start = results.find("window_start_time");
+    const auto* transient = results.find("transient_collisions");
+    std::printf("  %-28s %s over %.0f collisions from t = %.4g", "steady_state", steady->values[0] > 0 ? "yes" : "NO",
+                averaged->values[0], start ? start->values[0] : NAN);
+    if (discarded && discarded->values[0] > 0) std::printf(" (start-up of %.0f collisions left out)", discarded->values[0]);
+    else if (transient && transient->values[0] > 0 && steady->values[0] == 0)
+        std::printf(" (includes a start-up of ~%.0f collisions: --equilibrate auto leaves it out)", transient->values[0]);
+    std::printf("\n");
+}
+
 void printResults(const Results& results, const std::string& input, const Scheduler& scheduler, const std::string& path) {
     std::printf("%s: %llu collisions in %.3g s (%.3g Mcoll/s); results in %s\n", input.c_str(),
                 (unsigned long long)scheduler.runCollisions(), scheduler.wallSeconds(),
@@ -73,6 +89,7 @@ void printResults(const Results& results, const std::string& input, const Schedu
         if (const auto* e = results.find(key))
             std::printf("  %-28s %.6g%s\n", key, e->values[0],
                         e->errors.empty() || std::isnan(e->errors[0]) ? "" : (" +- " + formatDouble(e->errors[0])).c_str());
+    printWindow(results);
     for (const char* key : {"warning", "failure", "stopped", "interrupted"})
         if (const auto* t = results.findText(key)) std::printf("  %s: %s\n", key, t->c_str());
 }
@@ -112,13 +129,29 @@ void printProgress(const Progress& p, bool terminal) {
 
 /// --equilibrate: the first collisions run as usual, then every output's statistics are reset (the
 /// Output::onReset hook), so averages cover only what follows. The state itself goes on as in one run.
-void equilibrate(Scheduler& scheduler, System& system, std::uint64_t collisions, double stopTime,
+void equilibrate(Scheduler& scheduler, System& system, std::uint64_t collisions, const StopCondition& stop,
                  const std::function<void(const Progress&)>& progress) {
-    StopCondition first;
+    StopCondition first = stop;
     first.collisions = collisions;
-    first.time = stopTime;
     scheduler.run(first, progress);
     for (auto& output : system.outputs) output->onReset();
+}
+
+/// --equilibrate N (a positive count) or auto; false after saying what is wrong.
+bool parseEquilibrate(const std::string& text, std::uint64_t& collisions, bool& discardTransient) {
+    if (text == "auto") {
+        discardTransient = true;
+        return true;
+    }
+    char* end = nullptr;
+    const double n = std::strtod(text.c_str(), &end);
+    if (end == text.c_str() || *end != '\0' || !(n >= 1) || n > 1e18 || n != std::floor(n)) {
+        std::fprintf(stderr, "ricochet run: --equilibrate %s: give a positive number of collisions, or auto\n",
+                     text.c_str());
+        return false;
+    }
+    collisions = std::uint64_t(n);
+    return true;
 }
 
 }  // namespace
@@ -136,8 +169,9 @@ int run(const std::vector<std::string>& args) {
         ("seed", po::value<long long>(), "reseed the random generator stored in the state")
         ("add-output", po::value<std::vector<std::string>>()->composing(),
          "add an output plugin TYPE[:name=value,...] (repeatable; saved with the state)")
-        ("equilibrate", po::value<long long>(),
-         "first run N collisions, then reset every output's statistics (not counted in --collisions)")
+        ("equilibrate", po::value<std::string>(),
+         "N: first run N collisions, then reset every output's statistics (not counted in --collisions); "
+         "auto: the outputs that average detect the start-up transient and leave it out of their averages")
         ("snapshot-every-collisions", po::value<long long>(), "write a numbered state and partial results every N collisions")
         ("snapshot-every-time", po::value<double>(), "... and/or every T of simulated time")
         ("keep", po::value<int>(), "keep only the last K snapshots")
@@ -152,7 +186,11 @@ int run(const std::vector<std::string>& args) {
     }
     const std::string input = vm["input"].as<std::string>();
     std::unique_ptr<System> system = loadState(input);
-    for (const char* name : {"collisions", "seed", "snapshot-every-collisions", "equilibrate"})
+    std::uint64_t equilibration = 0;
+    bool discardTransient = false;
+    if (vm.count("equilibrate") && !parseEquilibrate(vm["equilibrate"].as<std::string>(), equilibration, discardTransient))
+        return kUsage;
+    for (const char* name : {"collisions", "seed", "snapshot-every-collisions"})
         if (vm.count(name) && vm[name].as<long long>() < (std::string(name) == "seed" ? 0 : 1)) {
             std::fprintf(stderr, "ricochet run: --%s %lld: must be %s\n", name, vm[name].as<long long>(),
                          std::string(name) == "seed" ? "non-negative" : "positive");
@@ -163,6 +201,7 @@ int run(const std::vector<std::string>& args) {
         for (const auto& spec : vm["add-output"].as<std::vector<std::string>>()) addPluginSpec(*system, "Output", spec);
 
     StopCondition stop;
+    stop.discardTransient = discardTransient;
     if (vm.count("collisions")) stop.collisions = std::uint64_t(vm["collisions"].as<long long>());
     if (vm.count("time")) {
         stop.time = vm["time"].as<double>();
@@ -198,9 +237,8 @@ int run(const std::vector<std::string>& args) {
     }
     std::string failure;
     try {
-        if (vm.count("equilibrate")) {
-            const auto equilibration = std::uint64_t(vm["equilibrate"].as<long long>());
-            equilibrate(scheduler, *system, equilibration, stop.time, progress);
+        if (equilibration > 0) {
+            equilibrate(scheduler, *system, equilibration, stop, progress);
             if (stop.collisions != UINT64_MAX) stop.collisions += equilibration;
         }
         double nextSnapshotTime = everyTime > 0 ? system->simTime() + everyTime : INFINITY;

@@ -15,19 +15,20 @@ void BlockAverage::clear() {
     std::fill(current_.begin(), current_.end(), 0.0);
 }
 
-std::vector<double> BlockAverage::totals() const {
+std::vector<double> BlockAverage::totals(std::size_t firstBlock) const {
     std::vector<double> sum = current_;
-    for (const auto& b : blocks_)
-        for (std::size_t k = 0; k < sum.size(); ++k) sum[k] += b[k];
+    for (std::size_t b = firstBlock; b < blocks_.size(); ++b)
+        for (std::size_t k = 0; k < sum.size(); ++k) sum[k] += blocks_[b][k];
     return sum;
 }
 
-BlockAverage::Estimate BlockAverage::estimate(const Derive& derive) const {
+BlockAverage::Estimate BlockAverage::estimate(const Derive& derive, std::size_t firstBlock) const {
     Estimate out;
-    out.value = derive(totals());
+    out.value = derive(totals(firstBlock));
     out.error.assign(out.value.size(), NAN);
     constexpr std::size_t kMinBlocks = 16;
-    std::vector<std::vector<double>> level = blocks_;
+    std::vector<std::vector<double>> level(blocks_.begin() + std::ptrdiff_t(std::min(firstBlock, blocks_.size())),
+                                           blocks_.end());
     bool first = true;
     // Level 0 always counts if it has at least 4 blocks; coarser levels count while they keep kMinBlocks.
     while (level.size() >= (first ? 4 : kMinBlocks)) {

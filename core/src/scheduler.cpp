@@ -302,6 +302,7 @@ void Scheduler::run(const StopCondition& stop, const std::function<void(const Pr
     RunInfo info;
     info.targetCollisions = stop.collisions == UINT64_MAX ? 0 : stop.collisions;
     info.targetTime = stop.time;
+    info.discardTransient = stop.discardTransient;
     const std::uint64_t target = stop.collisions == UINT64_MAX ? UINT64_MAX : runCollisions_ + stop.collisions;
     if (!started_) {  // later calls continue the same run: statistics go on
         started_ = true;

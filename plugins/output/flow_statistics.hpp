@@ -4,9 +4,13 @@
 // block for error estimates. O(1) per collision; the kinetic tensor is recomputed from the particles once
 // per block so round-off cannot accumulate.
 #include "ricochet/block_average.hpp"
+#include "ricochet/results.hpp"
+#include "ricochet/stationarity.hpp"
 #include "ricochet/system.hpp"
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace ricochet {
 
@@ -14,7 +18,7 @@ class FlowStatistics {
 public:
     enum Sum : std::size_t {
         kDuration = 0, kKinetic = 1, kVirial = 10, kCollisions = 19, kPath = 20, kFlights = 21, kEnergyLoss = 22,
-        kSums = 23
+        kNormalEnergy = 23, kSums = 24
     };
 
     /// The quantities every flow output derives from one block (or the totals).
@@ -23,6 +27,18 @@ public:
         Mat3 kinetic = Mat3::Constant(NAN);  ///< time average of sum m V V
         Mat3 pressure = Mat3::Constant(NAN); ///< kinetic + collisional, per volume
         double meanFreeTime = NAN, meanFreePath = NAN, energyLossPerCollision = NAN, dissipationRate = NAN;
+        /// Energy lost over the normal kinetic energy of approach, (mu/2)(r.v)^2: 1 - alpha^2 for a constant
+        /// coefficient of restitution alpha.
+        double lossFraction = NAN;
+    };
+
+    /// The part of the run an output averages, and whether it is a steady state (stationarity.hpp).
+    struct Window {
+        std::size_t firstBlock = 0;      ///< blocks before it are left out of every average
+        bool includesTransient = false;  ///< a detected start-up is averaged too (not discarded)
+        JointStationarity judgement;
+        bool steady = false;
+        std::string reason;              ///< why not steady, in words
     };
 
     explicit FlowStatistics(const System& system) : sys_(system) {}
@@ -30,6 +46,8 @@ public:
     void start(double now, std::uint64_t blockCollisions) {
         blockSize_ = blockCollisions > 0 ? blockCollisions : 5 * sys_.size();
         stats_.resize(kSums);
+        blockEnds_.clear();
+        startTime_ = sys_.timeOrigin + now;
         lastTime_ = now;
         K_ = sys_.kineticTensor(now);
         flightStart_.assign(sys_.size(), NAN);
@@ -66,21 +84,73 @@ public:
             for (int a = 0; a < 3; ++a) s[kVirial + 3 * b + a] += c.rij[a] * c.impulse[b];  // r_ij J^T, column-major
         s[kCollisions] += 1;
         s[kEnergyLoss] += c.energyLoss;
+        s[kNormalEnergy] += 0.5 * mi * mj / (mi + mj) * c.normalSpeed2;
         endFlight(c.i, Vi0, c.time);
         endFlight(c.j, Vj0, c.time);
-        if (++inBlock_ >= blockSize_) {
-            stats_.closeBlock();
-            inBlock_ = 0;
-            K_ = sys_.kineticTensor(c.time);
-        }
+        if (++inBlock_ >= blockSize_) closeBlock(c.time);
+    }
+
+    /// Ends the current block at local time t (after advanceTo(t)).
+    void closeBlock(double t) {
+        stats_.closeBlock();
+        blockEnds_.push_back(sys_.timeOrigin + t);
+        inBlock_ = 0;
+        K_ = sys_.kineticTensor(t);
     }
 
     /// The flights' starts are read at random: one line each from beyond L2 at N = 32 000, which the collision
     /// waited for (half its time) until the look-ahead asked for them.
     void prefetch(std::uint32_t i) const { __builtin_prefetch(flightStart_.data() + i, 1); }
 
-    void reset() { stats_.clear(); }
+    void reset() {
+        stats_.clear();
+        blockEnds_.clear();
+        startTime_ = sys_.timeOrigin + lastTime_;
+    }
     const BlockAverage& blocks() const { return stats_; }
+    /// Simulated time at which the averages start (the run's start, or where statistics were reset).
+    double startTime() const { return startTime_; }
+    /// Simulated time at the end of each closed block.
+    const std::vector<double>& blockEnds() const { return blockEnds_; }
+
+    /// Judges the series of `keys` of derive(block sums) (named `names` in the reason): the averaging window
+    /// starts after a detected start-up if `discard`, at the first block otherwise.
+    template <class Derive>
+    Window window(const Derive& derive, const std::vector<std::size_t>& keys, const std::vector<std::string>& names,
+                  bool discard, const StationarityOptions& options) const {
+        std::vector<std::vector<double>> series(keys.size());
+        for (const auto& block : stats_.blockSums()) {
+            const auto values = derive(block);
+            for (std::size_t k = 0; k < keys.size(); ++k) series[k].push_back(values[keys[k]]);
+        }
+        Window w;
+        w.judgement = judgeStationarity(series, options);
+        w.firstBlock = discard ? w.judgement.start : 0;
+        w.includesTransient = !discard;
+        w.steady = w.judgement.steady(w.includesTransient);
+        w.reason = w.judgement.reason(names, w.includesTransient);
+        return w;
+    }
+
+    /// What every averaging output reports of its window: where it starts, what it left out, whether it is
+    /// steady.
+    void reportWindow(Results& results, const std::string& section, const Window& w) const {
+        double discarded = 0;
+        for (std::size_t b = 0; b < w.firstBlock; ++b) discarded += stats_.blockSums()[b][kCollisions];
+        results.scalar(section, "steady_state", w.steady ? 1 : 0);
+        results.scalar(section, "window_start_time", w.firstBlock > 0 ? blockEnds_[w.firstBlock - 1] : startTime_);
+        results.scalar(section, "discarded_collisions", discarded);
+        results.scalar(section, "averaged_collisions", stats_.totals(w.firstBlock)[kCollisions]);
+        results.scalar(section, "transient_collisions", transientCollisions(w));
+        results.scalar(section, "blocks", double(stats_.blocks() - w.firstBlock));
+    }
+
+    /// Collisions before the detected start of the steady part (0 when none was found).
+    double transientCollisions(const Window& w) const {
+        double n = 0;
+        for (std::size_t b = 0; b < w.judgement.start; ++b) n += stats_.blockSums()[b][kCollisions];
+        return n;
+    }
 
     Averages averages(const std::vector<double>& s) const {
         Averages a;
@@ -99,6 +169,7 @@ public:
         }
         if (s[kFlights] > 0) a.meanFreePath = s[kPath] / s[kFlights];
         a.dissipationRate = s[kEnergyLoss] / a.duration;
+        if (s[kNormalEnergy] > 0) a.lossFraction = s[kEnergyLoss] / s[kNormalEnergy];
         return a;
     }
 
@@ -128,6 +199,8 @@ private:
     std::uint64_t blockSize_ = 1, inBlock_ = 0;
     BlockAverage stats_;
     double lastTime_ = 0;
+    double startTime_ = 0;
+    std::vector<double> blockEnds_;
     Mat3 K_ = Mat3::Zero();
     std::vector<double> flightStart_;
 };

@@ -1,7 +1,8 @@
 // Output "Shear": the observables of sheared granular flow, all from peculiar velocities.
 // Viscosity is measured two ways, from the shear stress and from the energy dissipation rate; in a steady
-// state they are the same quantity. A run whose granular temperature drifts is reported as not steady and
-// its viscosities are withheld (e.g. elastic spheres under shear heat up without end).
+// state they are the same quantity. What is averaged is judged for stationarity (stationarity.hpp): a run
+// whose granular temperature or pressure drifts, or whose average includes a start-up transient, is reported
+// as not steady and its viscosities are withheld (e.g. elastic spheres under shear heat up without end).
 #include "flow_statistics.hpp"
 
 #include "ricochet/errors.hpp"
@@ -9,7 +10,6 @@
 #include "ricochet/results.hpp"
 #include "ricochet/text_util.hpp"
 
-#include <cstdio>
 
 namespace ricochet {
 
@@ -21,7 +21,8 @@ public:
                          "Sheared-flow observables: temperature, anisotropy, stress, two viscosities, normal stresses.")
                 .integer("block_collisions", "0", "collisions per averaging block (0: 5 per particle)", 0)
                 .real("steady_tolerance", "0.02", "",
-                      "largest relative temperature change between the run's halves still called steady", 0);
+                      "largest relative change of temperature or pressure (between the averaged window's halves, "
+                      "or of a start-up against the rest) still called steady whatever its significance", 0);
         return schema;
     }
 
@@ -39,7 +40,10 @@ public:
     unsigned hooks() const override { return Collisions | Prefetches; }
     void prefetch(std::uint32_t i) const override { flow_.prefetch(i); }
 
-    void onRunStart(double now, const RunInfo&) override { flow_.start(now, std::uint64_t(block_)); }
+    void onRunStart(double now, const RunInfo& info) override {
+        flow_.start(now, std::uint64_t(block_));
+        discardTransient_ = info.discardTransient;
+    }
     void onRebase(double shift) override { flow_.rebase(shift); }
     void onCollision(const CollisionRecord& c) override { flow_.collision(c); }
     void onReset() override { flow_.reset(); }
@@ -61,9 +65,11 @@ public:
                 a.meanFreePath, a.energyLossPerCollision, P(0, 0), P(0, 1), P(0, 2), P(1, 0), P(1, 1), P(1, 2),
                 P(2, 0), P(2, 1), P(2, 2)};
         };
-        const auto e = flow_.blocks().estimate(derive);
-        const auto [drift, significant] = temperatureDrift(derive);
-        const bool steady = !(std::abs(drift) > tolerance_ && significant);
+        StationarityOptions options;
+        options.tolerance = tolerance_;
+        const auto w = flow_.window(derive, {0, 6}, {"granular temperature", "pressure"}, discardTransient_, options);
+        const auto e = flow_.blocks().estimate(derive, w.firstBlock);
+        const bool steady = w.steady;
 
         const char* scalars[] = {"temperature", nullptr, nullptr, nullptr, "v2_ratio_yx", "v2_ratio_zx", "pressure",
                                  "compressibility_factor", "viscosity_stress", "viscosity_dissipation",
@@ -80,49 +86,20 @@ public:
             for (int b = 0; b < 3; ++b) P(a, b) = e.value[15 + 3 * a + b], Perr(a, b) = e.error[15 + 3 * a + b];
         results.matrix("Shear", "pressure_tensor", P, Perr);
         results.scalar("Shear", "shear_rate", g);
-        results.scalar("Shear", "steady_state", steady ? 1 : 0);
-        results.scalar("Shear", "temperature_drift", drift);
-        results.scalar("Shear", "blocks", double(flow_.blocks().blocks()));
-        if (!steady) {
-            char text[256];
-            std::snprintf(text, sizeof text,
-                          "no steady state: the granular temperature changed by %+.1f%% between the halves of the run; "
-                          "viscosities withheld (equilibrate longer, or alpha = 1 heats without end)", 100 * drift);
-            results.text("Shear", "warning", text);
-        }
+        results.scalar("Shear", "temperature_drift", w.judgement.each[0].drift);
+        flow_.reportWindow(results, "Shear", w);
+        if (!steady)
+            results.text("Shear", "warning", "no steady state: " + w.reason +
+                                                 "; viscosities withheld (equilibrate longer, or alpha = 1 heats "
+                                                 "without end)");
     }
 
 private:
-    /// Relative temperature change between the first and second half of the closed blocks, and whether it
-    /// exceeds four standard errors of the difference.
-    template <class Derive>
-    std::pair<double, bool> temperatureDrift(const Derive& derive) const {
-        const auto& blocks = flow_.blocks().blockSums();
-        const std::size_t n = blocks.size();
-        if (n < 8) return {0.0, false};
-        auto halfMean = [&](std::size_t from, std::size_t to, double& error) {
-            std::vector<double> sums(blocks[0].size(), 0.0), values;
-            for (std::size_t b = from; b < to; ++b) {
-                for (std::size_t k = 0; k < sums.size(); ++k) sums[k] += blocks[b][k];
-                values.push_back(derive(blocks[b])[0]);
-            }
-            double mean = 0, square = 0;
-            for (double v : values) mean += v;
-            mean /= double(values.size());
-            for (double v : values) square += (v - mean) * (v - mean);
-            error = std::sqrt(square / (double(values.size()) * double(values.size() - 1)));
-            return derive(sums)[0];
-        };
-        double e1 = 0, e2 = 0;
-        const double t1 = halfMean(0, n / 2, e1), t2 = halfMean(n / 2, n, e2);
-        const double drift = (t2 - t1) / (0.5 * (t1 + t2));
-        return {drift, std::abs(t2 - t1) > 4 * std::sqrt(e1 * e1 + e2 * e2)};
-    }
-
     const System& sys_;
     long long block_;
     double tolerance_;
     FlowStatistics flow_;
+    bool discardTransient_ = false;
 };
 
 RICOCHET_REGISTER_PLUGIN(Output, Shear)

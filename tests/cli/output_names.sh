@@ -24,14 +24,14 @@ grep -q '"collisions": 3000' s.json || fail "the run's own keys changed"
 t1=$(sed -n 's/.*"Thermo.temperature": \([^,]*\),/\1/p' s.json) t2=$(sed -n 's/.*"fine.temperature": \([^,]*\),/\1/p' s.json)
 awk -v a="$t1" -v b="$t2" 'BEGIN { d = a - b; exit !(a > 0 && d * d < 1e-24 * a * a) }' ||
     fail "the two Thermo outputs disagree on the temperature: $t1 $t2"
-grep -q 'type="Thermo" block_collisions="500" name="fine"' end.xml || fail "the state does not save the name: $(grep Output end.xml)"
-grep -q 'type="Thermo" block_collisions="0"/>' end.xml || fail "the first output gained attributes: $(grep Output end.xml)"
+grep -q 'type="Thermo" block_collisions="500" steady_tolerance="0.02" name="fine"' end.xml || fail "the state does not save the name: $(grep Output end.xml)"
+grep -q 'type="Thermo" block_collisions="0" steady_tolerance="0.02"/>' end.xml || fail "the first output gained attributes: $(grep Output end.xml)"
 
 # Saved and continued: the same sections again; found by name for an edit.
 "$R" run end.xml --collisions 1000 -o again.xml -q
 grep -q '<Section name="fine">' again.results.xml || fail "the continued run lost the named section"
 "$R" edit end.xml -o edited.xml --set 'Output[fine].block_collisions=200' >/dev/null
-grep -q 'block_collisions="200" name="fine"' edited.xml && grep -q 'type="Thermo" block_collisions="0"/>' edited.xml ||
+grep -q 'block_collisions="200" steady_tolerance="0.02" name="fine"' edited.xml && grep -q 'type="Thermo" block_collisions="0" steady_tolerance="0.02"/>' edited.xml ||
     fail "edit --set Output[fine] did not change the named output: $(grep Output edited.xml)"
 "$R" edit end.xml -o removed.xml --remove-plugin fine >/dev/null
 [ "$(grep -c '<Output ' removed.xml)" -eq 1 ] && ! grep -q 'name="fine"' removed.xml || fail "--remove-plugin fine"

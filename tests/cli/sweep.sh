@@ -27,7 +27,7 @@ sweep_file() {  # sweep_file NAME DENSITIES EQUILIBRATE PRODUCTION SNAPSHOT
 </Sweep>
 XML
 }
-sweep_file small.xml "0.4 0.7" 4000 8000 4000
+sweep_file small.xml "0.4 0.7" 20000 40000 20000  # production pieces of ~9 averaging blocks: long enough to judge
 
 # Local workers.
 "$R" sweep small.xml --out local --jobs 2 -q || fail "sweep --jobs 2 failed"

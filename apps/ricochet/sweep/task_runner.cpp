@@ -94,76 +94,18 @@ std::string fmt(double x) { return formatDouble(x); }
 
 /// Keys that add up over pieces; "last" keys describe the end; everything else is a run average.
 bool addsUp(const std::string& key) {
-    return key == "collisions" || key == "events" || key == "run_time" || key == "wall_time" || key == "blocks";
+    return key == "collisions" || key == "events" || key == "run_time" || key == "wall_time" || key == "blocks" ||
+           key == "averaged_collisions" || key == "discarded_collisions" || key == "transient_collisions";
 }
+bool describesStart(const std::string& key) { return key == "window_start_time"; }
 bool describesEnd(const std::string& key) { return key == "total_collisions" || key == "sim_time" || key == "particles"; }
-
-double valueOf(const FlatJson& json, const std::string& name) {
-    const double* v = json.number(name);
-    return v ? *v : NAN;
-}
-
-void setValue(FlatJson& json, const std::string& name, double value, double error) {
-    auto put = [&](const std::string& key, double x) {
-        for (auto& [k, v] : json.numbers)
-            if (k == key) {
-                v = x;
-                return;
-            }
-        json.numbers.emplace_back(key, x);
-    };
-    put(name, value);
-    put(name + "_err", error);
-}
-
-/// The Shear output withholds a piece's rheology when the temperature drifts between the piece's halves, a
-/// test that is noisy over a piece of a few blocks. The withheld numbers follow from what the piece does
-/// report (the pressure tensor; the energy loss per collision with the collision rate), so they are
-/// restored here and steadiness is judged over the whole production instead (judgeSteadiness).
-void restoreRheology(FlatJson& piece, double density) {
-    const double g = valueOf(piece, "shear_rate");
-    if (!(g > 0) || std::isfinite(valueOf(piece, "viscosity_stress"))) return;
-    auto p = [&](const char* ab) { return valueOf(piece, std::string("pressure_tensor_") + ab); };
-    auto e = [&](const char* ab) { return valueOf(piece, std::string("pressure_tensor_") + ab + "_err"); };
-    setValue(piece, "viscosity_stress", -p("xy") / g, e("xy") / g);
-    const double volume = valueOf(piece, "particles") / density;
-    const double perLoss = valueOf(piece, "collisions") / valueOf(piece, "run_time") / (g * g * volume);
-    setValue(piece, "viscosity_dissipation", valueOf(piece, "energy_loss_per_collision") * perLoss,
-             valueOf(piece, "energy_loss_per_collision_err") * perLoss);
-    setValue(piece, "normal_stress_in_plane", -(p("xx") - p("yy")) / (2 * g), std::hypot(e("xx"), e("yy")) / (2 * g));
-    setValue(piece, "normal_stress_out_of_plane", -(p("zz") - 0.5 * (p("xx") + p("yy"))) / (2 * g),
-             std::sqrt(e("zz") * e("zz") + 0.25 * (e("xx") * e("xx") + e("yy") * e("yy"))) / (2 * g));
-}
-
-/// Steady if the temperature of the production's second half is within 2 % of the first half's (the Shear
-/// output's default tolerance) or the change is within twice its error; otherwise the rheology is
-/// withheld, as the Shear output does for one run.
-void judgeSteadiness(const std::vector<FlatJson>& pieces, const std::vector<double>& weight, FlatJson& out) {
-    const std::size_t half = pieces.size() / 2;
-    double t[2] = {0, 0}, e2[2] = {0, 0}, w[2] = {0, 0};
-    for (std::size_t k = 0; k < pieces.size(); ++k) w[k >= half] += weight[k];
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-        const int h = k >= half;
-        t[h] += weight[k] * valueOf(pieces[k], "temperature") / w[h];
-        e2[h] += std::pow(weight[k] * valueOf(pieces[k], "temperature_err") / w[h], 2);
-    }
-    const double drift = (t[1] - t[0]) / (0.5 * (t[0] + t[1]));
-    const bool steady = !(std::abs(drift) > 0.02 && std::abs(t[1] - t[0]) > 2 * std::sqrt(e2[0] + e2[1]));
-    setValue(out, "temperature_drift", drift, NAN);
-    out.numbers.pop_back();  // no error for the drift
-    setValue(out, "steady_state", steady ? 1 : 0, NAN);
-    out.numbers.pop_back();
-    if (!steady)
-        for (const char* key : {"viscosity_stress", "viscosity_dissipation", "normal_stress_in_plane", "normal_stress_out_of_plane"})
-            setValue(out, key, NAN, NAN);
-}
 
 /// The production pieces as one run: averages weighted by each piece's simulated time (exact for time
 /// averages such as temperature, stresses and viscosities; ratios like Z to second order in the
-/// piece-to-piece spread), errors combined as independent, counts summed, steady only if every piece is.
-FlatJson combinePieces(std::vector<FlatJson> pieces, double density) {
-    if (pieces.size() > 1)
-        for (auto& p : pieces) restoreRheology(p, density);
+/// piece-to-piece spread), errors combined as independent, counts summed. Each piece was judged for
+/// stationarity by the outputs that averaged it; the task is steady only if every piece is, and a value an
+/// output withheld stays withheld.
+FlatJson combinePieces(const std::vector<FlatJson>& pieces) {
     FlatJson out;
     double totalWeight = 0;
     std::vector<double> weight;
@@ -188,9 +130,12 @@ FlatJson combinePieces(std::vector<FlatJson> pieces, double density) {
             for (double v : values) value += v;
         } else if (describesEnd(key)) {
             value = values.back();
-        } else if (key == "steady_state") {
-            value = 1;
-            for (double v : values) value = std::min(value, v);
+        } else if (describesStart(key)) {
+            value = values.front();
+        } else if (key == "steady_state" || key == "cooling") {
+            const bool all = key == "steady_state";  // steady if all are; cooling if any is
+            value = all ? 1 : 0;
+            for (double v : values) value = all ? std::min(value, v) : std::max(value, v);
         } else {
             for (std::size_t k = 0; k < values.size(); ++k) {
                 value += weight[k] * values[k] / totalWeight;
@@ -207,7 +152,6 @@ FlatJson combinePieces(std::vector<FlatJson> pieces, double density) {
     for (const auto& p : pieces)
         for (const auto& [key, text] : p.texts)
             if (!out.text(key)) out.texts.emplace_back(key, text);
-    if (pieces.size() > 1 && valueOf(out, "shear_rate") > 0) judgeSteadiness(pieces, weight, out);
     return out;
 }
 
@@ -304,7 +248,7 @@ private:
         std::vector<FlatJson> pieces;
         for (std::size_t k = 1; k <= segments_.size(); ++k)
             if (segments_[k - 1].production) pieces.push_back(readFlatJson(path(segmentName(k) + ".json")));
-        FlatJson result = combinePieces(pieces, task_.point.density);
+        FlatJson result = combinePieces(pieces);
         const auto& p = task_.point;
         result.texts.insert(result.texts.begin(), {{"task", task_.id}, {"cells", p.cellsText()}});
         std::vector<std::pair<std::string, double>> identity{{"density", p.density}, {"alpha", p.alpha},

@@ -21,13 +21,15 @@ public:
     void clear();
     std::size_t blocks() const { return blocks_.size(); }
     const std::vector<std::vector<double>>& blockSums() const { return blocks_; }
-    std::vector<double> totals() const;
+    /// Sums of the closed blocks from `firstBlock` on and of the current one.
+    std::vector<double> totals(std::size_t firstBlock = 0) const;
 
     struct Estimate {
         std::vector<double> value, error;
     };
-    /// Values from the totals; errors NaN when there are fewer than 4 closed blocks.
-    Estimate estimate(const Derive& derive) const;
+    /// Values from the totals; errors NaN when there are fewer than 4 closed blocks. Only the blocks from
+    /// `firstBlock` on count (a discarded start-up).
+    Estimate estimate(const Derive& derive, std::size_t firstBlock = 0) const;
 
 private:
     std::vector<double> current_;

@@ -262,6 +262,8 @@ public:
 struct RunInfo {
     std::uint64_t targetCollisions = 0;  ///< 0: none
     double targetTime = INFINITY;
+    /// Outputs that average leave out the start-up transient they detect (`run --equilibrate auto`).
+    bool discardTransient = false;
 };
 
 /// Measures and reports. Hooks that a plugin does not ask for are never called.

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Averages are judged for stationarity (doc/observables.md, "Steady state"):
+# - a sheared run straight from init (the study's box at rho = 0.9, alpha = 0.4) averages a start-up transient:
+#   it is flagged not steady and its viscosities are withheld; with --equilibrate auto the start-up is found
+#   and left out, and the viscosity is within 3 % of the published 0.643;
+# - homogeneous cooling is reported as cooling, with a Haff time within 5 % of the Enskog prediction;
+# - examples/sweeps/small.xml reports viscosities at all four of its points.
+# Usage: stationarity.sh <ricochet binary> <source dir>
+set -euo pipefail
+R=$1
+SRC=$2
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+cd "$T"
+source "$SRC/tests/support/cli_lib.sh"
+value() { /usr/bin/env python3 -c "import json,sys; v=json.load(open(sys.argv[1])).get(sys.argv[2]); print('null' if v is None else v)" "$@"; }
+
+"$R" init --cells 72,5,5 --density 0.9 --alpha 0.4 --shear-rate 1 --seed 1 -o s.xml.gz >/dev/null
+"$R" run s.xml.gz --collisions 1000000 --summary plain.json -q
+[ "$(value plain.json steady_state)" = 0 ] || fail "a run from init is called steady: $(cat plain.json)"
+[ "$(value plain.json viscosity_stress)" = null ] || fail "a transient's viscosity is reported"
+grep -q "start-up transient" plain.json || fail "no word of the start-up: $(grep warning plain.json)"
+"$R" run s.xml.gz --collisions 1000000 --equilibrate auto --summary auto.json >auto.out
+[ "$(value auto.json steady_state)" = 1 ] || fail "--equilibrate auto: not steady: $(grep warning auto.json)"
+python3 - <<'PY' || fail "--equilibrate auto: $(cat auto.out)"
+import json
+s = json.load(open("auto.json"))
+assert s["discarded_collisions"] > 50000, s["discarded_collisions"]
+assert s["averaged_collisions"] + s["discarded_collisions"] == 1000000
+assert s["window_start_time"] > 0.5
+for key in ("viscosity_stress", "viscosity_dissipation"):
+    assert abs(s[key] / 0.643 - 1) < 0.03, (key, s[key])
+PY
+grep -q "start-up of [0-9]* collisions left out" auto.out || fail "the printed table does not show the window"
+
+"$R" init --cells 8,8,8 --density 0.2 --alpha 0.9 --seed 3 -o hc.xml.gz >/dev/null
+"$R" run hc.xml.gz --collisions 200000 --summary hc.json -q
+python3 - <<'PY' || fail "homogeneous cooling: $(cat hc.json)"
+import json
+s = json.load(open("hc.json"))
+assert s["cooling"] == 1 and s["steady_state"] == 0
+assert "cooling" in s["warning"]
+assert abs(s["haff_time"] / s["haff_time_enskog"] - 1) < 0.05, (s["haff_time"], s["haff_time_enskog"])
+PY
+"$R" init --cells 6,6,6 --density 0.5 --seed 3 -o el.xml.gz >/dev/null
+"$R" run el.xml.gz --collisions 100000 -o el2.xml.gz -q
+"$R" run el2.xml.gz --collisions 200000 --summary el.json -q
+[ "$(value el.json cooling)" = 0 ] && [ "$(value el.json steady_state)" = 1 ] || fail "an elastic fluid: $(cat el.json)"
+
+"$R" sweep "$SRC/examples/sweeps/small.xml" --out small --jobs 2 -q
+"$R" sweep --table small >small.csv
+python3 - <<'PY' || fail "examples/sweeps/small.xml: $(cat small.csv)"
+import csv
+rows = list(csv.DictReader(open("small.csv")))
+assert len(rows) == 4, rows
+for r in rows:
+    assert r["viscosity_stress"] and r["viscosity_dissipation"], r
+PY
+echo "ok"
