@@ -19,6 +19,7 @@ add_library(ricochet_plugins OBJECT
   output/collision_angles.cpp
   output/energy_loss.cpp
   output/collision_times.cpp
-  output/trajectory.cpp)
+  output/trajectory.cpp
+  output/time_series.cpp)
 target_link_libraries(ricochet_plugins PUBLIC ricochet_core ZLIB::ZLIB)
 set_target_properties(ricochet_plugins PROPERTIES POSITION_INDEPENDENT_CODE ON)

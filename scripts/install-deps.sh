@@ -3,7 +3,7 @@
 # everything is already there.
 set -euo pipefail
 packages=(build-essential cmake libboost-dev libboost-program-options-dev libboost-test-dev libeigen3-dev
-          zlib1g-dev libxml2-utils python3-numpy python3-matplotlib libopenmpi-dev openmpi-bin)
+          zlib1g-dev libxml2-utils python3-numpy python3-matplotlib python3-pandas libopenmpi-dev openmpi-bin)
 packages+=(clang libclang-rt-dev)  # libFuzzer and the sanitizers for tests/fuzz (ctest -L fuzz)
 missing=()
 for p in "${packages[@]}"; do

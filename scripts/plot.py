@@ -10,6 +10,10 @@ written, <DIR>/<stem>.<Section>.png (DIR defaults to the directory of RESULTS), 
 points with error bars, its uncorrelated reference as a line, log scale where the tails matter, and the
 state point (N, density, alpha, shear rate) in the title. Prints the files it wrote.
 
+A TimeSeries CSV (header `time,collisions,...`, from the TimeSeries output) gives <DIR>/<stem>.png: the
+temperature, the pressure and the shear stress -P_xy against time, the first two on log scales where they
+span a decade.
+
 TABLE.csv is what `ricochet sweep --table` prints: one PNG per tabulated key, <DIR>/<stem>.<key>.png, the
 key against density with one line per alpha (error bars: the standard error over runs, or the runs' own
 error estimate with a single run) and the reference values as open squares where the table has them.
@@ -257,6 +261,36 @@ def plot_table(path, out, stem):
     return 0
 
 
+def is_time_series(path):
+    with open(path, newline="") as f:
+        return f.readline().startswith("time,collisions,")
+
+
+def plot_time_series(path, out, stem):
+    """T(t), p(t) and -P_xy(t) of a TimeSeries CSV, one panel each."""
+    data = np.genfromtxt(path, names=True, delimiter=",")
+    data = np.atleast_1d(data)
+    if data.size == 0:
+        print("plot.py: %s has no rows" % path, file=sys.stderr)
+        return 1
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True, constrained_layout=True)
+    panels = [("temperature", "$T$"), ("pressure", "$p$"), ("P_xy", "$-P_{xy}$")]
+    for ax, (key, label) in zip(axes, panels):
+        y = -data[key] if key == "P_xy" else data[key]
+        ax.plot(data["time"], y, "-", lw=1, color="C0")
+        ax.set_ylabel(label)
+        positive = y[np.isfinite(y) & (y > 0)]
+        if key != "P_xy" and positive.size and positive.max() > 10 * positive.min():
+            ax.set_yscale("log")
+    axes[-1].set_xlabel("$t$")
+    fig.suptitle("%s: %d blocks" % (os.path.basename(path), data.size))
+    target = os.path.join(out, "%s.png" % stem)
+    fig.savefig(target, dpi=110)
+    plt.close(fig)
+    print(target)
+    return 0
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("results")
@@ -265,6 +299,8 @@ def main(argv):
     out = args.output_dir or os.path.dirname(os.path.abspath(args.results))
     os.makedirs(out, exist_ok=True)
     stem = os.path.basename(args.results)
+    if stem.endswith(".csv") and is_time_series(args.results):
+        return plot_time_series(args.results, out, stem[:-4])
     if stem.endswith(".csv"):
         return plot_table(args.results, out, stem[:-4])
     sections = read_results(args.results)
