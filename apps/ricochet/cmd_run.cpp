@@ -90,7 +90,7 @@ void printResults(const Results& results, const std::string& input, const Schedu
             std::printf("  %-28s %.6g%s\n", key, e->values[0],
                         e->errors.empty() || std::isnan(e->errors[0]) ? "" : (" +- " + formatDouble(e->errors[0])).c_str());
     printWindow(results);
-    for (const char* key : {"warning", "failure", "stopped", "interrupted"})
+    for (const char* key : {"warning", "collapse", "failure", "stopped", "interrupted"})
         if (const auto* t = results.findText(key)) std::printf("  %s: %s\n", key, t->c_str());
 }
 
@@ -137,6 +137,27 @@ void equilibrate(Scheduler& scheduler, System& system, std::uint64_t collisions,
     for (auto& output : system.outputs) output->onReset();
 }
 
+/// The state, with --on-collapse stop|tc[:FRACTION] written into its interaction (the remedy is the
+/// interaction's own: HardSphere's on_collapse and tc_fraction), so that the saved state keeps it.
+std::unique_ptr<System> loadWithCollapseRemedy(const std::string& input, const std::string& remedy) {
+    const auto colon = remedy.find(':');
+    LoadedTree loaded = loadTree(input);
+    auto interaction = loaded.tree.get_child_optional("Ricochet.Interaction");
+    if (!interaction || interaction->get<std::string>("<xmlattr>.type", "") != "HardSphere")
+        throw InputError(input + ": <Interaction> is not HardSphere, which is what detects a collapse (--on-collapse)");
+    interaction->put("<xmlattr>.on_collapse", remedy.substr(0, colon));
+    if (colon != std::string::npos) interaction->put("<xmlattr>.tc_fraction", remedy.substr(colon + 1));
+    return stateFromTree(loaded.tree, input);
+}
+
+bool validCollapseRemedy(const std::string& remedy) {
+    if (remedy == "stop" || remedy == "tc") return true;
+    if (remedy.rfind("tc:", 0) != 0) return false;
+    char* end = nullptr;
+    const double fraction = std::strtod(remedy.c_str() + 3, &end);
+    return *end == '\0' && end != remedy.c_str() + 3 && fraction > 0 && fraction <= 1;
+}
+
 /// --equilibrate N (a positive count) or auto; false after saying what is wrong.
 bool parseEquilibrate(const std::string& text, std::uint64_t& collisions, bool& discardTransient) {
     if (text == "auto") {
@@ -172,6 +193,9 @@ int run(const std::vector<std::string>& args) {
         ("equilibrate", po::value<std::string>(),
          "N: first run N collisions, then reset every output's statistics (not counted in --collisions); "
          "auto: the outputs that average detect the start-up transient and leave it out of their averages")
+        ("on-collapse", po::value<std::string>(),
+         "stop (the default): a detected inelastic collapse stops the run; tc[:FRACTION]: the TC model is switched "
+         "on with tc = FRACTION mean free times (default 1e-4) and the run goes on")
         ("snapshot-every-collisions", po::value<long long>(), "write a numbered state and partial results every N collisions")
         ("snapshot-every-time", po::value<double>(), "... and/or every T of simulated time")
         ("keep", po::value<int>(), "keep only the last K snapshots")
@@ -185,7 +209,13 @@ int run(const std::vector<std::string>& args) {
         return kUsage;
     }
     const std::string input = vm["input"].as<std::string>();
-    std::unique_ptr<System> system = loadState(input);
+    if (vm.count("on-collapse") && !validCollapseRemedy(vm["on-collapse"].as<std::string>())) {
+        std::fprintf(stderr, "ricochet run: --on-collapse %s: give stop, tc, or tc:FRACTION with 0 < FRACTION <= 1\n",
+                     vm["on-collapse"].as<std::string>().c_str());
+        return kUsage;
+    }
+    std::unique_ptr<System> system =
+        vm.count("on-collapse") ? loadWithCollapseRemedy(input, vm["on-collapse"].as<std::string>()) : loadState(input);
     std::uint64_t equilibration = 0;
     bool discardTransient = false;
     if (vm.count("equilibrate") && !parseEquilibrate(vm["equilibrate"].as<std::string>(), equilibration, discardTransient))

@@ -380,6 +380,10 @@ void Scheduler::report(Results& results) const {
     results.scalar("run", "wall_time", wallSeconds_);
     results.scalar("run", "collisions_per_second", wallSeconds_ > 0 ? double(runCollisions_) / wallSeconds_ : 0.0);
     results.scalar("run", "particles", double(sys_.size()));
+    for (const Plugin* p : std::initializer_list<const Plugin*>{sys_.boundary.get(), sys_.dynamics.get(),
+                                                                 sys_.interaction.get(), sys_.neighbourhood.get()})
+        if (p) p->report(results);
+    for (const auto& e : sys_.systemEvents) e->report(results);
     for (const auto& o : sys_.outputs) o->onRunEnd(sys_.now, results);
 }
 

@@ -6,7 +6,7 @@
      point: on a cluster set count="10" and production="1e7" (doc/sweeps.md). -->
 <Sweep>
   <Grid density="0.4 0.5 0.6 0.7 0.8 0.9 1.0" alpha="0.4 0.5 0.6 0.7 0.8 0.9" shear_rate="1" cells="72,5,5"/>
-  <Runs count="2" first_seed="7"/>
+  <Runs count="2" first_seed="7" on_collapse="tc"/>
   <Length equilibrate="1e6" production="2e6" snapshot_every="5e5"/>
   <Table reference="../../tests/data/paper_viscosity_subset.csv">
     <Key name="viscosity_stress" reference="eta_stress"/>

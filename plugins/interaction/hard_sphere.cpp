@@ -13,13 +13,17 @@
 //  - Inelastic-collapse detection: a particle with more than collapse_collisions consecutive collisions, each
 //    within collapse_window mean free times of its previous one, is reported (id, partner, position, time)
 //    and the run is stopped cleanly after that collision (Scheduler::requestStop(reason)); `ricochet run`
-//    saves the state and exits with status 4. Collisions the TC model makes elastic do not count. The mean
+//    saves the state and exits with status 4. With on_collapse = tc the run goes on instead: the TC model is
+//    switched on with tc = tc_fraction mean free times (the collision that found the collapse is complete,
+//    so the state is consistent), and the results record when. Collisions the TC model makes elastic do not
+//    count. The mean
 //    free time is estimated from the state's own clock and collision count, N t / (2 C), or from the Enskog
 //    rate at the temperature of the start while C < N.
 // Both need each particle's last collision time (local, shifted on rebasing) and its current run of close
 // collisions; they are saved as <LastCollisions> rows, so a continued run is exact.
 #include "ricochet/errors.hpp"
 #include "ricochet/registry.hpp"
+#include "ricochet/results.hpp"
 #include "ricochet/row_text.hpp"
 #include "ricochet/scheduler.hpp"
 #include "ricochet/system.hpp"
@@ -49,6 +53,10 @@ public:
                          "0 = no detection. Inelastic runs only", 0, 1e9)
                 .real("collapse_window", "1e-7", "",
                       "time window of collapse detection, as a fraction of the mean free time", 0, 1)
+                .text("on_collapse", "stop",
+                      "what a detected collapse does: 'stop' the run, or switch on the TC model ('tc') and go on")
+                .real("tc_fraction", "1e-4", "",
+                      "with on_collapse = tc: tc in mean free times at the collapse", 0, 1)
                 .boolean("simd", "true",
                          "predict 8 pairs at a time with AVX-512, or 4 with AVX2, where the processor has it (false: "
                          "one at a time); all give the same bits");
@@ -58,7 +66,10 @@ public:
     HardSphere(const Config& config, System& system)
         : sys_(system), alpha_(config.real("alpha")), tc_(config.real("tc")),
           collapseCollisions_(std::uint64_t(config.integer("collapse_collisions"))),
-          collapseWindow_(config.real("collapse_window")), simd_(config.boolean("simd")) {
+          collapseWindow_(config.real("collapse_window")), onCollapse_(config.text("on_collapse")),
+          tcFraction_(config.real("tc_fraction")), simd_(config.boolean("simd")) {
+        if (onCollapse_ != "stop" && onCollapse_ != "tc") config.fail("on_collapse", "must be 'stop' or 'tc'");
+        if (onCollapse_ == "tc" && !(tcFraction_ > 0)) config.fail("tc_fraction", "must be positive with on_collapse = tc");
         const std::size_t n = sys_.species.size();
         sigma2_.resize(n * n);
         for (std::size_t a = 0; a < n; ++a)
@@ -83,6 +94,8 @@ public:
         out.set("tc", tc_);
         out.set("collapse_collisions", (long long)collapseCollisions_);
         out.set("collapse_window", collapseWindow_);
+        out.set("on_collapse", onCollapse_);
+        out.set("tc_fraction", tcFraction_);
         out.set("simd", simd_);
         if (tracking_ && history_.size() == sys_.size()) addHistoryRows(out.element());
     }
@@ -199,7 +212,30 @@ private:
         return 1 / (4 * std::sqrt(M_PI) * density * sigma * sigma * chi * std::sqrt(T / mass));
     }
 
+    void report(Results& results) const override {
+        if (!std::isfinite(tcSwitchTime_)) return;
+        results.scalar("HardSphere", "tc", tc_);
+        results.scalar("HardSphere", "tc_switched_on_time", tcSwitchTime_);
+        results.scalar("HardSphere", "tc_switched_on_collision", double(tcSwitchCollision_));
+        results.text("HardSphere", "collapse", switchNote_);
+    }
+
+    /// on_collapse = tc: the TC model from now on, at tc_fraction of the mean free time.
+    void switchOnTc(std::uint32_t i, double now) {
+        tc_ = tcFraction_ * meanFreeTime();
+        tcSwitchTime_ = sys_.simTime();
+        tcSwitchCollision_ = sys_.collisions + 1;
+        const Vec3 r = sys_.particles[i].positionAt(now);
+        std::ostringstream out;
+        out.precision(6);
+        out << "inelastic collapse at particle " << i << " (" << r.x() << ", " << r.y() << ", " << r.z() << "), t = "
+            << tcSwitchTime_ << ", collision " << tcSwitchCollision_ << ": the TC model was switched on with tc = "
+            << tc_ << " (" << tcFraction_ << " mean free times)";
+        switchNote_ = out.str();
+    }
+
     void reportCollapse(std::uint32_t i, std::uint32_t j, double now, double window) {
+        if (onCollapse_ == "tc" && !(tc_ > 0)) return switchOnTc(i, now);
         const Particle& p = sys_.particles[i];
         const Vec3 r = p.positionAt(now);
         const std::uint64_t burst = history_[i].burst;
@@ -208,8 +244,9 @@ private:
         out << "inelastic collapse: particle " << i << " (last partner " << j << ") at (" << r.x() << ", " << r.y()
             << ", " << r.z() << "), t = " << sys_.simTime() << ", collision " << sys_.collisions + 1 << ": "
             << burst + 1 << " consecutive collisions each within " << window << " (" << collapseWindow_
-            << " mean free times) of the previous one. Remedies: the TC model (Interaction.tc > 0, e.g. 1e-4 of"
-            << " the mean free time), a larger alpha; collapse_collisions = 0 turns detection off";
+            << " mean free times) of the previous one. Remedies: run --on-collapse tc (the TC model from the"
+            << " collapse on), Interaction.tc > 0 (e.g. 1e-4 of the mean free time), a larger alpha;"
+            << " collapse_collisions = 0 turns detection off";
         Scheduler::requestStop(out.str());
     }
 
@@ -568,6 +605,11 @@ private:
     double tc_;
     std::uint64_t collapseCollisions_;
     double collapseWindow_;
+    std::string onCollapse_;
+    double tcFraction_;
+    double tcSwitchTime_ = NAN;  ///< simulated time at which this run switched the TC model on, if it did
+    std::uint64_t tcSwitchCollision_ = 0;
+    std::string switchNote_;
     std::vector<double> sigma2_;
     bool simd_;
     SimdLevel simdLevel_ = SimdLevel::Scalar;  ///< monodisperse predictions through predictAvx512 or predictAvx2

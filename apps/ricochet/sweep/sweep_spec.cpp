@@ -186,6 +186,7 @@ std::string SweepSpec::fingerprint() const {
     for (const auto& s : segments()) text += std::to_string(s.collisions) + (s.production ? "p\n" : "e\n");
     // What the tasks' states measure; nothing is added without outputs, so older folders keep their fingerprint.
     for (const auto& o : outputs) text += "output " + o.commandLine() + "\n";
+    if (!onCollapse.empty()) text += "on_collapse " + onCollapse + "\n";
     return text;
 }
 
@@ -198,6 +199,13 @@ SweepSpec loadSweep(const std::string& path, bool withReference) {
     const Element runs = child(*root, "Runs", path);
     spec.runs = int(runs.count("count", 1, 1));
     spec.firstSeed = runs.count("first_seed", 1, 0);
+    if (runs.has("on_collapse")) {
+        spec.onCollapse = runs.text("on_collapse");
+        const bool fraction = spec.onCollapse.rfind("tc:", 0) == 0 &&
+                              parseDouble(spec.onCollapse.substr(3), runs.where() + " on_collapse") > 0;
+        if (spec.onCollapse != "stop" && spec.onCollapse != "tc" && !fraction)
+            throw InputError(runs.where() + ": on_collapse '" + spec.onCollapse + "' must be stop, tc or tc:FRACTION");
+    }
     const Element length = child(*root, "Length", path);
     spec.equilibrate = length.count("equilibrate", 0, 0);
     spec.production = length.count("production", 0, 1);

@@ -50,6 +50,7 @@ struct SweepSpec {
     int runs = 1;
     std::uint64_t firstSeed = 1;
     std::uint64_t equilibrate = 0, production = 0, snapshotEvery = 0;
+    std::string onCollapse;  ///< `ricochet run --on-collapse` for every piece; empty: the run's default (stop)
     std::vector<TableKey> keys;
     std::vector<ExtraOutput> outputs;
     std::string referencePath;  ///< absolute or relative to the working directory; empty: no reference

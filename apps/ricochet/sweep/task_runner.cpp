@@ -233,6 +233,7 @@ private:
         auto argv = command("run");
         argv.insert(argv.end(), {from, "--collisions", std::to_string(s.collisions), "-o", stem + ".partial.xml.gz",
                                  "--results", stem + ".partial.results.xml", "--summary", stem + ".partial.json", "-q"});
+        if (!c_.spec->onCollapse.empty()) argv.insert(argv.end(), {"--on-collapse", c_.spec->onCollapse});
         if (!step(argv, "segment " + std::to_string(k) + " (ricochet run)")) return false;
         // State first, summary last: the summary's presence is what marks the piece finished.
         fs::rename(stem + ".partial.xml.gz", stem + ".xml.gz");

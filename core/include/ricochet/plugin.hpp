@@ -25,6 +25,9 @@ public:
     virtual void save(ConfigWriter& out) const = 0;
     /// Local times were shifted by -shift (precision rebasing): move stored times with them.
     virtual void onRebase(double /*shift*/) {}
+    /// What the plugin has to say about the run at its end (outputs report in Output::onRunEnd instead); e.g.
+    /// an interaction that switched a model on mid-run says when.
+    virtual void report(Results& /*results*/) const {}
     const std::string& type() const { return schema().type(); }
     /// The parameters as save() writes them, (name, value) in order: what describes the plugin to a person.
     std::vector<std::pair<std::string, std::string>> parameters() const {
