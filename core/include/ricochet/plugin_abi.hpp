@@ -16,8 +16,7 @@
 
 /// Bumped whenever a public header changes in a way that breaks compiled plugins (a class layout, a virtual
 /// function, a signature, or what an element's text holds). Plugins built against another number are refused,
-/// not run. 6: a long element text read while a state loads is a mark in the tree (row_text.hpp). 7: Output::prefetch
-/// (the Prefetches hook) and Neighbourhood::prefetchSomeCandidates.
+/// not run. What each number changed: CHANGELOG.md, "Plugin ABI".
 #define RICOCHET_PLUGIN_ABI_VERSION 7
 
 namespace ricochet {
