@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The speed figures of the sheared reference case (issue 3; doc/performance.md, session 5):
+# The speed figures of the sheared reference case (doc/performance.md, "Current figures"):
 #   1. ricochet_bench on the reference state (N = 7200, 14.4:1:1 box, n sigma^3 = 0.9, alpha = 0.4,
 #      gamma_dot = 1), with the Shear output, best of 3 CPU-time rates (target: 10^6 collisions/s);
 #   2. `ricochet run` of 10^6 collisions from a steady state: the run's own collisions_per_second;

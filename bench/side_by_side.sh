@@ -3,7 +3,7 @@
 # round. On a shared machine whose speed drifts by 2x within minutes, both runs of a round see the same
 # moment, so the ratio NEW/OLD of a round is far steadier than either rate; the median of the ratios and its
 # quartiles are printed (an A/A run of this script: median 1.000, quartiles 0.98-1.01). Needs 2 cores.
-# Where the two cores themselves run at different speeds (seen in session 14: up to 1.5x), the ratios alternate
+# Where the two cores themselves run at different speeds (seen on a shared VM: up to 1.5x), the ratios alternate
 # with the cores; so each pair of rounds, which swaps them, is also reduced to its geometric mean, and the
 # median of those is printed too: that figure cancels a steady difference between the cores.
 #

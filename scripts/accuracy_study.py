@@ -36,6 +36,9 @@ ROOT = os.path.dirname(HERE)
 OBSERVABLES = [("viscosity_stress", "η*"), ("temperature", "T*"), ("v2_ratio_yx", "⟨V_y²⟩/⟨V_x²⟩"),
                ("v2_ratio_zx", "⟨V_z²⟩/⟨V_x²⟩"), ("mean_free_time", "γ̇ t_mft")]
 
+REFERENCE_STUDY = ('M. N. Bannerman, T. E. Green, P. Grassia and L. Lue, "Collision statistics in sheared inelastic '
+                   'hard spheres", Phys. Rev. E 79, 041308 (2009)')
+
 # Reference values. eta*: the reference study (tests/data/paper_viscosity_subset.csv). The other observables
 # have no published values in the reference; for them the reference is the independent MD run of
 # doc/validation.md (N = 7200, 14.4:1:1 box, 2e6 production collisions, seed 7), errors as quoted there.
@@ -258,8 +261,8 @@ def main():
       "CPU time? Sheared inelastic hard spheres, γ̇ = 1, m = σ = 1 (so every quantity is in reduced units). "
       "Every figure below comes from the command\n")
     w("```\n/usr/bin/python3 scripts/accuracy_study.py --ricochet /tmp/acc-bin/ricochet --work /tmp/acc-work\n```\n")
-    w(f"run with one stable copy of the binary, one run at a time, on the shared 2-core machine "
-      f"(other engineers' builds and tests ran beside it). **Budget:** this study spent "
+    w(f"run with one stable copy of the binary, one run at a time, on a shared 2-core machine "
+      f"(other builds and tests ran beside it). **Budget:** the study spent "
       f"@CPU@ of CPU time of one core (planned: ≤ 40 min). CPU time is the user + system time of the `ricochet` processes of a run "
       f"(equilibration excluded unless stated); wall time was up to several times larger under load.\n")
     w("**Sizes used.** Run lengths 10⁵, 10⁶, 10⁷ collisions (10⁸ would take ~7 CPU-minutes per run "
@@ -267,8 +270,8 @@ def main():
       "reference study's 14.4:1:1 box), 32000 (20³, cube). Equilibration before every production run: "
       "max(2·10⁵, 30 N) collisions from the FCC start. Shorter runs use three seeds: the rms of their errors is "
       "the error one should expect from such a run.\n")
-    w("**References.** η*: the reference study (`tests/data/paper_viscosity_subset.csv`; N = 7200, ≥ 10 runs of "
-      "10⁷ collisions). T*, the v2 ratios and γ̇ t_mft have no published values in `/work/shared/reference`; "
+    w("**References.** η*: the reference study, " + REFERENCE_STUDY + " (`tests/data/paper_viscosity_subset.csv`; "
+      "N = 7200, ≥ 10 runs of 10⁷ collisions). T*, the v2 ratios and γ̇ t_mft have no published values in `tests/data/`; "
       "their reference is the independent MD run of `doc/validation.md` (N = 7200, 2·10⁶ collisions, seed 7), "
       "whose own error (0.1–0.3 %) is the floor of what can be resolved here.\n")
 

@@ -106,7 +106,8 @@ def main():
           f"{args.equilibrate:.3g} collisions of equilibration, then {args.production:.3g} collisions averaged "
           f"(errors: block averaging within the run). Command:\n")
     print("```\nscripts/shear_validation.py " + " ".join(sys.argv[1:]) + " > doc/validation.md\n```\n")
-    print("Reference: the reference study (N = 7200, 14.4:1:1 box; `tests/data/paper_viscosity_subset.csv`, "
+    print("Reference: the reference study, Bannerman, Green, Grassia and Lue, Phys. Rev. E 79, 041308 (2009) "
+          "(N = 7200, 14.4:1:1 box; `tests/data/paper_viscosity_subset.csv`, "
           "standard deviation over ≥ 10 runs of 10⁷ collisions). Kinetic theory: Lun et al. (1984), Navier–Stokes "
           "order, Carnahan–Starling χ.\n")
     print("| ρ | α | η* stress | η* dissipation | η* reference | η* theory | T* | T* theory | ⟨V_y²⟩/⟨V_x²⟩ | "

@@ -131,7 +131,8 @@ def main():
           "has three or more, else the runs' block-averaging errors combined (√Σe²/n). Commands:\n")
     print("```\nricochet sweep examples/sweeps/viscosity_table.xml --out viscosity --jobs 1\n"
           "scripts/validation_report.py viscosity --figures doc/img > doc/validation.md\n```\n")
-    print("Reference: the reference study (N = 7200, 14.4:1:1 box; `tests/data/paper_viscosity_subset.csv`, "
+    print("Reference: the reference study, Bannerman, Green, Grassia and Lue, Phys. Rev. E 79, 041308 (2009) "
+          "(N = 7200, 14.4:1:1 box; `tests/data/paper_viscosity_subset.csv`, "
           "standard deviation over ≥ 10 runs of 10⁷ collisions). Kinetic theory: Lun et al. (1984), Navier–Stokes "
           "order, Carnahan–Starling χ. η₋* and η₀* are the normal-stress coefficients `normal_stress_in_plane` and "
           "`normal_stress_out_of_plane` of doc/observables.md.\n")
@@ -170,8 +171,8 @@ def main():
         print("\nDeviation of η* (stress) from the reference (combined one-σ uncertainty in brackets): "
               + "; ".join(deviations) + ".")
     print("\n“–”: not measured (no finished run, or the run was not steady so its viscosities are withheld). "
-          "The collision rates (collisions per second of wall time, per run) were measured on a shared two-core "
-          "machine with several other jobs running and say more about the load than about the program; "
+          "The collision rates (collisions per second of wall time, per run) were measured on a shared, loaded "
+          "two-core machine and say more about the load than about the program; "
           "doc/performance.md has the benchmark. MD is slowest at low density and strong inelasticity, where "
           "Lees-Edwards strip refreshes and cell crossings outnumber collisions.")
     print("\nThe continuous-integration test `physics.shear_reference` repeats the five published points at "

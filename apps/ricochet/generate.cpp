@@ -18,10 +18,11 @@ void addPlugin(System& system, const std::string& kind, const std::string& type,
 }
 
 std::string chooseNeighbourhood(double density, double shearRate, const Vec3& box, double maxDiameter) {
-    // Measured (doc/performance.md, session 5). Cells that keep their candidates (stencils) beat plain cells
-    // where collisions outnumber cell crossings: from n = 0.35 up in a periodic box, from n = 0.6 up under
-    // shear (the flow carries particles across cells). In a periodic box they also beat neighbour lists up to
-    // n = 0.75; lists (shell 0.6) win from there on, given room for 3 list cells per side.
+    // Measured (doc/performance.md, "Neighbourhoods, and how init chooses one"). Cells that keep their
+    // candidates (stencils) beat plain cells where collisions outnumber cell crossings: from n = 0.35 up in a
+    // periodic box, from n = 0.6 up under shear (the flow carries particles across cells). In a periodic box
+    // they also beat neighbour lists up to n = 0.75; lists (shell 0.6) win from there on, given room for 3
+    // list cells per side.
     const std::string cells = "CellList", stencils = "CellList:stencils=true";
     if (shearRate != 0) return density >= 0.6 ? stencils : cells;
     if (density < 0.35) return cells;

@@ -154,7 +154,7 @@ void Scheduler::prefetchAhead(std::uint32_t i) {
     // (which names the partner) is. So the events in the queue's next few buckets are fetched in steps, each a
     // bucket or two nearer than the one before: their queue nodes; their particles' records and lists; the
     // partners' records and lists and the candidates' records. +13 % at N = 32 000 and +8 % at 10^6 with
-    // NeighbourList, +42 % with CellList stencils at 32 000 (doc/performance.md, session 8).
+    // NeighbourList, +42 % with CellList stencils at 32 000 (doc/performance.md, "Look-ahead prefetching").
     queue_.prefetchNodesAhead(nodesAhead_, kNodeBuckets);
     queue_.visitAhead(farAhead_, kFarBuckets, 8, [&](std::uint32_t k, const ScheduledEvent&) {
         __builtin_prefetch(&sys_.particles[k]);

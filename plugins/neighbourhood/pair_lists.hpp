@@ -46,7 +46,7 @@ inline double sphereExitTime(double dx, double dy, double dz, double vx, double 
 
 /// A prefetch the compiler cannot drop. GCC 12 at -O2 deleted whole loops of __builtin_prefetch (a prefetch is
 /// not a side effect, so a loop of nothing but prefetches may go): prefetchCandidates compiled to a bare `ret`,
-/// 30 % slower, in two hand-unrolled forms of the loop below (sessions 9 and 11). An `asm volatile` stays.
+/// 30 % slower, in two hand-unrolled forms of the loop below. An `asm volatile` stays.
 inline void prefetchLine(const void* address) {
 #if defined(__x86_64__) && defined(__GNUC__)
     asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(address)));
@@ -56,8 +56,8 @@ inline void prefetchLine(const void* address) {
 }
 
 /// Asks for the records of the n partners a list or row of packed entries names (they are about to be read).
-/// Unrolled by 4: the loop's own counting and branching was a third of its instructions. (Tried and dropped,
-/// session 11: steps of 4 on past the end, either to the stale words after a list, 0.98 side by side for lines
+/// Unrolled by 4: the loop's own counting and branching was a third of its instructions. (Tried and dropped:
+/// steps of 4 on past the end, either to the stale words after a list, 0.98 side by side for lines
 /// nobody reads, or repeating the last entry, which had 2 fewer mispredicted branches per collision but 100 more
 /// instructions and gained nothing.)
 inline void prefetchRecords(const std::uint32_t* entries, std::uint32_t n, const Particle* particles) {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# DSMC of the Enskog equation through the command line: the three commands at a small size, the JSON
+# DSMC of the Enskog equation through the command line: the three commands of doc/dsmc.md at a small size, the JSON
 # summary's keys, and exact continuation (2k collisions in one run vs k + k, and by --time) compared by cmp.
 # Usage: dsmc.sh <ricochet binary> <source dir>
 set -euo pipefail

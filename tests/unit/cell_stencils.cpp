@@ -95,8 +95,9 @@ BOOST_AUTO_TEST_CASE(a_saved_state_continues_exactly) {
 }
 
 BOOST_AUTO_TEST_CASE(init_picks_stencils_where_they_were_measured_fastest) {
-    // doc/performance.md, session 5: stencils under shear from n = 0.6, in periodic boxes at 0.35 <= n < 0.75;
-    // plain cells below, neighbour lists from 0.75 up where the box holds 3 list cells per side.
+    // doc/performance.md, "Neighbourhoods, and how init chooses one": stencils under shear from n = 0.6, in
+    // periodic boxes at 0.35 <= n < 0.75; plain cells below, neighbour lists from 0.75 up where the box holds
+    // 3 list cells per side.
     const Vec3 big(20, 20, 20), small(4, 4, 4);
     BOOST_TEST(chooseNeighbourhood(0.3, 0, big, 1) == "CellList");
     BOOST_TEST(chooseNeighbourhood(0.5, 0, big, 1) == "CellList:stencils=true");

@@ -58,7 +58,7 @@ public:
         const double sinceLast = std::chrono::duration<double>(Clock::now() - last_).count();
         if (!force && sinceLast < (terminal_ ? 1.0 : 10.0)) return;
         last_ = Clock::now();
-        // Tasks finished in this session only: the ones found finished on disk cost nothing here.
+        // Tasks finished in this run only: the ones found finished on disk cost nothing here.
         const std::size_t left = total_ - done - failed;
         const double eta = doneHere > 0 ? elapsed / double(doneHere) * double(left) : NAN;
         std::fprintf(stderr, "%ssweep: %zu/%zu done, %zu running, %zu failed, ETA %s   %s", terminal_ ? "\r" : "", done,

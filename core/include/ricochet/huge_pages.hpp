@@ -4,11 +4,11 @@
 // pages, far more than the TLB holds, so nearly every random access is also a TLB miss and a page walk.
 // Machines whose transparent huge pages are in `madvise` mode (a common default) give 2 MiB pages only to
 // memory that asks for them, and a plain std::vector never does. Measured with glibc's
-// GLIBC_TUNABLES=glibc.malloc.hugetlb=1 before this was built in: 2735 -> 2165 ns per collision at N = 10^6
+// GLIBC_TUNABLES=glibc.malloc.hugetlb=1 instead: 2735 -> 2165 ns per collision at N = 10^6
 // (+18-26 %), nothing at N = 32 000, whose ~2 MB arrays held no whole aligned 2 MiB page. With this allocator
 // (interleaved A/B, phi = 0.45): +15 % at N = 10^6 best against best (2660 -> 2310 ns; +24 % median of the
 // rounds), +3.3 % at N = 32 000, noise level at 10 976; peak memory 268 -> 276 B/particle at 10^6. See
-// doc/performance.md, session 5.
+// doc/performance.md, "Huge pages".
 //
 // HugePageAllocator<T>: allocations of at least kHugePageThreshold bytes are mapped 2 MiB-aligned, rounded
 // up to a multiple of 2 MiB, and madvise(MADV_HUGEPAGE)d before anything touches them (the kernel decides

@@ -95,7 +95,7 @@ private:
     /// requests for candidates' records are queued here and asked for kSpreadStep at a time, at the end of the
     /// look-ahead and at the start of each prediction, instead of ~30 at once. A burst beyond the ~12 misses a
     /// core keeps in flight stalls it until they return. +4-7 % at N = 10^6; at 32 000, whose records come
-    /// from L3, spreading them costs 11 %, so it is off there (doc/performance.md, session 14).
+    /// from L3, spreading them costs 11 %, so it is off there (doc/performance.md, "Spread prefetches").
     struct SoonCandidates {
         std::uint32_t id, from;
     };
