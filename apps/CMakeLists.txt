@@ -24,7 +24,7 @@ target_compile_definitions(ricochet PRIVATE RICOCHET_SOURCE_DIR="${PROJECT_SOURC
 
 # `ricochet sweep` on MPI ranks (mpirun, srun): on by default when an MPI is found; without it the sweep
 # runs local worker processes only.
-set(MPI_CXX_SKIP_MPICXX ON)  # the C API is all we use; the old C++ bindings only add warnings
+set(MPI_CXX_SKIP_MPICXX ON)  # only the C API is used; the old C++ bindings only add warnings
 find_package(MPI QUIET COMPONENTS CXX)
 option(RICOCHET_MPI "Build 'ricochet sweep' with MPI" ${MPI_CXX_FOUND})
 if(RICOCHET_MPI)

@@ -108,8 +108,8 @@ double randomTime(std::mt19937_64& rng, double floor, double spread, double pInf
     return t;
 }
 
-/// A random session: updates, erases and pops, times always >= the last popped time.
-void randomSession(std::uint32_t n, Tuning tuning, double start, double spread, double pInf, double quantum,
+/// A random sequence of updates, erases and pops, times always >= the last popped time.
+void randomSequence(std::uint32_t n, Tuning tuning, double start, double spread, double pInf, double quantum,
                    std::uint64_t seed, int ops) {
     Checked c(n, start, tuning.width, tuning.buckets);
     std::mt19937_64 rng(seed);
@@ -157,14 +157,14 @@ const std::vector<Tuning> kTunings = {
 
 BOOST_AUTO_TEST_SUITE(event_queue)
 
-BOOST_AUTO_TEST_CASE(random_sessions_match_reference_for_every_tuning) {
+BOOST_AUTO_TEST_CASE(random_sequences_match_reference_for_every_tuning) {
     std::uint64_t seed = 12345;
     for (const Tuning& t : kTunings) {
         BOOST_TEST_CONTEXT("width " << t.width << ", buckets " << t.buckets) {
-            randomSession(200, t, 0.0, 1.0, 0.05, 0.0, seed++, 6000);   // continuous times
-            randomSession(200, t, 0.0, 1.0, 0.05, 0.25, seed++, 6000);  // many ties, broken by id
-            randomSession(17, t, 0.0, 1.0, 0.30, 0.0, seed++, 3000);    // few ids, many at +inf
-            randomSession(1000, t, 0.0, 0.01, 0.0, 0.0, seed++, 6000);  // dense in time
+            randomSequence(200, t, 0.0, 1.0, 0.05, 0.0, seed++, 6000);   // continuous times
+            randomSequence(200, t, 0.0, 1.0, 0.05, 0.25, seed++, 6000);  // many ties, broken by id
+            randomSequence(17, t, 0.0, 1.0, 0.30, 0.0, seed++, 3000);    // few ids, many at +inf
+            randomSequence(1000, t, 0.0, 0.01, 0.0, 0.0, seed++, 6000);  // dense in time
         }
     }
 }
@@ -175,8 +175,8 @@ BOOST_AUTO_TEST_CASE(large_time_offset_keeps_order) {
     std::uint64_t seed = 777;
     for (const Tuning& t : {Tuning{1e-6, 1024}, Tuning{1e-3, 64}, Tuning{10.0, 8}})
         BOOST_TEST_CONTEXT("width " << t.width) {
-            randomSession(300, t, 1.0e7, 1e-3, 0.02, 0.0, seed++, 5000);
-            randomSession(300, t, 1.0e7, 1e-3, 0.02, std::ldexp(1.0, -20), seed++, 5000);
+            randomSequence(300, t, 1.0e7, 1e-3, 0.02, 0.0, seed++, 5000);
+            randomSequence(300, t, 1.0e7, 1e-3, 0.02, std::ldexp(1.0, -20), seed++, 5000);
         }
 }
 
@@ -283,7 +283,7 @@ BOOST_AUTO_TEST_CASE(reset_for_retuning_preserves_the_order) {
 
 /// Pops and re-inserts like a run at a steady event rate: each popped id moves 0..2 time units on, and
 /// another id (a partner) moves too. Returns the queue's width at the end.
-double steadySession(Checked& c, int pops, std::uint64_t seed) {
+double steadyRun(Checked& c, int pops, std::uint64_t seed) {
     std::mt19937_64 rng(seed);
     std::uniform_int_distribution<std::uint32_t> pick(0, c.n() - 1);
     std::uniform_real_distribution<double> u(0.0, 2.0);
@@ -302,12 +302,12 @@ BOOST_AUTO_TEST_CASE(a_mistuned_queue_retunes_itself_and_keeps_the_order) {
     // 2000 entries over 2 time units: a bucket of 1e-3 holds about one. One of 10 holds them all (crowded),
     // one of 1e-8 leaves nearly all buckets empty (sparse); after a few thousand pops both are re-tuned.
     Checked crowded(2000, 0.0, 10.0, 4000);
-    BOOST_TEST(steadySession(crowded, 8000, 5) < 0.1);
+    BOOST_TEST(steadyRun(crowded, 8000, 5) < 0.1);
     Checked sparse(2000, 0.0, 1e-8, 4000);
-    BOOST_TEST(steadySession(sparse, 8000, 6) > 1e-6);
+    BOOST_TEST(steadyRun(sparse, 8000, 6) > 1e-6);
     // A tuned one is left alone.
     Checked tuned(2000, 0.0, 1e-3, 4000);
-    BOOST_TEST(steadySession(tuned, 8000, 7) == 1e-3);
+    BOOST_TEST(steadyRun(tuned, 8000, 7) == 1e-3);
 }
 
 BOOST_AUTO_TEST_CASE(degenerate_tunings_are_sanitised) {
