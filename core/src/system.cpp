@@ -33,11 +33,4 @@ void System::reseed(std::uint64_t newSeed) {
     rng.seed(newSeed);
 }
 
-void System::synchronise() {
-    if (!dynamics || dynamics->streams())
-        for (auto& p : particles) p.streamTo(now);
-    pendingEvents.clear();
-    if (neighbourhood) neighbourhood->forgetParticleState();
-}
-
 }  // namespace ricochet

@@ -12,7 +12,7 @@ C=$SRC/tests/bad_input
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$SRC/tests/support/cli_lib.sh"
 checksums() { find . -type f ! -name 'err.txt' ! -name 'out.txt' ! -name 'sums.*' -print0 | sort -z | xargs -0 sha256sum; }
 no_temporaries() { ! find . -name '*.tmp.*' | grep -q . || fail "temporary files left behind: $(find . -name '*.tmp.*')"; }
 

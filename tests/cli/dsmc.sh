@@ -7,7 +7,7 @@ R=$1
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$2/tests/support/cli_lib.sh"
 
 "$R" init --dsmc --samples 500 --density 0.9 --alpha 0.4 --shear-rate 1 --seed 3 -o dsmc.xml.gz >init.out
 grep -q "N = 500" init.out || fail "init: unexpected report: $(cat init.out)"

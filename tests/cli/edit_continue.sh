@@ -11,7 +11,7 @@ R=$1
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$2/tests/support/cli_lib.sh"
 
 common=(--cells 7,7,7 --density 0.7 --shear-rate 1)
 # At alpha = 0.7: to the steady state, then a measured stretch (the reference for "clearly different").

@@ -6,7 +6,7 @@ R=$1
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$2/tests/support/cli_lib.sh"
 status() { local rc=0; "$@" >/dev/null 2>err.txt || rc=$?; echo $rc; }
 no_temporaries() { ! ls -a "${1:-.}" | grep -q '\.tmp\.' || fail "temporary files left behind: $(ls -a "${1:-.}")"; }
 

@@ -10,7 +10,7 @@ SRC=$2
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$SRC/tests/support/cli_lib.sh"
 
 cp "$SRC/tests/data/paper_viscosity_subset.csv" reference.csv
 sweep_file() {  # sweep_file NAME DENSITIES EQUILIBRATE PRODUCTION SNAPSHOT

@@ -7,7 +7,7 @@ R=$1
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$2/tests/support/cli_lib.sh"
 
 # expect STATUS DESCRIPTION -- command...: exit status and a single non-empty line on stderr.
 expect() {

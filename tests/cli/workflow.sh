@@ -7,7 +7,7 @@ R=$1
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$2/tests/support/cli_lib.sh"
 
 "$R" init --cells 7,7,7 --density 0.5 --seed 1 -o start.xml.gz >init.out
 grep -q "N = 1372" init.out || fail "init: unexpected report: $(cat init.out)"

@@ -115,6 +115,36 @@ BOOST_AUTO_TEST_CASE(mixture_split_equals_one_go) {
     expectSame(oneGo, halves, "mixture 29999 + 30001", false);
 }
 
+// A second run() on the same Scheduler continues the same run: StopCondition::collisions counts the
+// collisions of this call, and the statistics cover both pieces (finite, not the NaN of a zero-length run).
+BOOST_AUTO_TEST_CASE(a_second_run_on_one_scheduler_continues_the_run) {
+    auto sys = test::lattice(3, 3, 3, 0.4, 1.0, 5);
+    Scheduler scheduler(*sys);
+    scheduler.run(test::collisions(1000));
+    BOOST_TEST(sys->collisions == 1000u);
+    scheduler.run(test::collisions(1000));
+    BOOST_TEST(sys->collisions == 2000u);
+    Results r;
+    scheduler.report(r);
+    BOOST_TEST(r.find("collisions")->values[0] == 2000.0);
+    BOOST_TEST(std::isfinite(r.find("temperature")->values[0]));
+}
+
+// exportEvents() and a new Scheduler on the same in-memory System: the new Scheduler restores the pending
+// events, so the neighbourhood must keep each particle's cell as well. Rebuilt from positions, a particle
+// whose last event was a cell crossing sits on the face and rounding may put it back in the old cell; its
+// restored crossing would then move it one cell behind, and it would miss collisions (overlaps of up to
+// ~0.5 sigma within a few hundred collisions).
+BOOST_AUTO_TEST_CASE(events_exported_to_a_new_scheduler_keep_the_cells) {
+    auto sys = test::lattice(5, 5, 5, 0.4, 1.0, 21);
+    test::runAndExport(*sys, test::collisions(20000));
+    BOOST_TEST(test::minimumGap(*sys) > -1e-10);
+    for (int k = 0; k < 5; ++k) {
+        test::runAndExport(*sys, test::collisions(300));
+        BOOST_TEST(test::minimumGap(*sys) > -1e-10, "after piece " << k);
+    }
+}
+
 BOOST_AUTO_TEST_CASE(binary_mixture_conserves_and_never_overlaps) {
     Dir dir("mixture");
     {
@@ -159,7 +189,7 @@ BOOST_AUTO_TEST_CASE(binary_mixture_conserves_and_never_overlaps) {
 
     // The small spheres come closer to each other than the large diameter allows: the mixture's own
     // contact distances are used, not the largest one. Sampled over a few short continuations, each with a
-    // fresh Scheduler that predicts afresh (events are not exported: see known_bugs).
+    // fresh Scheduler that predicts afresh (events are not exported).
     double closestBB = INFINITY;
     for (int k = 0; k < 10; ++k) {
         Scheduler piece(*sys);

@@ -166,6 +166,21 @@ BOOST_AUTO_TEST_CASE(running_state_round_trips_byte_for_byte_through_a_scheduler
     BOOST_TEST(test::readFile(dir / "r.xml.gz") == test::readFile(dir / "t.xml.gz"));
 }
 
+// A state with <Events> loaded and saved again without a Scheduler (a converter, a tool that edits a plugin,
+// any library user) keeps its neighbourhood's cells: CellList writes the cells it loaded, since the array it
+// builds for a run exists only once a Scheduler has started. An empty <Cells> would make the file unloadable.
+BOOST_AUTO_TEST_CASE(cell_list_state_survives_load_then_save_without_a_scheduler) {
+    Dir dir;
+    auto sys = test::lattice(3, 3, 3, 0.4, 1.0, 11);
+    test::runAndExport(*sys, test::collisions(2000));
+    saveState(*sys, dir / "r.xml");
+    auto loaded = loadState(dir / "r.xml");
+    saveState(*loaded, dir / "s.xml");
+    BOOST_TEST(test::readFile(dir / "r.xml") == test::readFile(dir / "s.xml"),
+               test::firstDifference(test::readFile(dir / "r.xml"), test::readFile(dir / "s.xml")));
+    BOOST_CHECK_NO_THROW(loadState(dir / "s.xml"));
+}
+
 BOOST_AUTO_TEST_CASE(save_replaces_atomically_and_leaves_no_temporary) {
     Dir dir;
     auto sys = test::lattice(3, 3, 3, 0.4);

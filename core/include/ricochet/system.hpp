@@ -65,8 +65,6 @@ public:
 
     /// Reseeds the generator (used by init and by `run --seed`).
     void reseed(std::uint64_t newSeed);
-    /// Moves every particle to `now` and forgets pending events: needed after edits to particles.
-    void synchronise();
 };
 
 }  // namespace ricochet
