@@ -2,8 +2,8 @@
 # Collision statistics of hard spheres against the uncorrelated (Maxwell, Poisson) references.
 # Default: elastic, N = 1372, n sigma^3 = 0.5 (every distribution should sit on its reference except the
 # time for n > 1 collisions and the free path, which show the correlations of a dense fluid).
-# Other state points: DENSITY=0.9 ALPHA=0.4 SHEAR=1 ./run.sh (shear needs a Lees-Edwards-capable
-# neighbourhood). Writes $OUT/*.results.xml, CSV files, a trajectory and PNG figures.
+# Other state points: DENSITY=0.9 ALPHA=0.4 SHEAR=1 ./run.sh (sheared: a Lees-Edwards box, for which init
+# picks cells, with stencils from n sigma^3 = 0.6). Writes $OUT/*.results.xml, CSV files, a trajectory and PNG figures.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 ricochet="${RICOCHET:-$here/../../build/apps/ricochet}"

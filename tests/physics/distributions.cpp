@@ -214,9 +214,8 @@ BOOST_AUTO_TEST_CASE(first_collision_time_is_nearly_exponential_at_low_density) 
 // Sheared granular flow: alpha = 0.4, n sigma^3 = 0.9. Collisions are correlated: more glancing collisions
 // than 2|cos theta| (p(cos theta) above it near 0, most of all for contact normals in the shear plane), and
 // more very short (recollisions in cages) and very long inter-collision times than a Poisson process.
-// Skipped (precondition) while the CellList neighbourhood does not support sliding (Lees-Edwards) images
-// ("CellList: sliding (Lees-Edwards) images are not supported by this neighbourhood yet"): it runs by itself
-// once sheared states can be scheduled. Only signs are checked, each at 3 standard deviations.
+// The precondition skips it only in a build whose neighbourhood cannot schedule a sheared state. Only signs
+// are checked, each at 3 standard deviations.
 BOOST_AUTO_TEST_CASE(sheared_alpha04_rho09_glancing_and_time_excess, *boost::unit_test::precondition(shearSupported)) {
     LatticeSpec spec;
     spec.cells = {6, 6, 6};
