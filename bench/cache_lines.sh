@@ -2,8 +2,8 @@
 # Cache lines per collision that Scheduler::run needs from beyond each level of a modelled cache: valgrind's
 # cache model (callgrind --cache-sim), with a 48 KiB L1 and a last level of LL_KIB (default 2048: this
 # machine's L2; 8192 stands for its L3, beyond which lines come from DRAM). The model has no prefetches, so
-# these are the lines a collision reads or writes, not the ones it waits for: what the O(N) target is about
-# at large N (doc/performance.md, "Where the time goes"). Like bench/instructions.sh it does not drift with the load of
+# these are the lines a collision reads or writes, not the ones it waits for: what sets the cost at large N
+# (doc/performance.md, "Where the time goes"). Like bench/instructions.sh it does not drift with the load of
 # a shared machine. Needs valgrind; about a minute at N = 32 000, ~7 minutes at 10^6.
 #
 #   bench/cache_lines.sh [path/to/ricochet_bench] [ricochet_bench options...]

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The speed figures of the sheared reference case (doc/performance.md, "Current figures"):
 #   1. ricochet_bench on the reference state (N = 7200, 14.4:1:1 box, n sigma^3 = 0.9, alpha = 0.4,
-#      gamma_dot = 1), with the Shear output, best of 3 CPU-time rates (target: 10^6 collisions/s);
+#      gamma_dot = 1), with the Shear output, best of 3 CPU-time rates;
 #   2. `ricochet run` of 10^6 collisions from a steady state: the run's own collisions_per_second;
 #   3. the Lees-Edwards boundary against the periodic box at the same N and density (elastic, no output).
 # The machine is shared: run it when it is quiet, and compare builds with bench/compare_builds.sh.
