@@ -5,8 +5,8 @@
 # Usage: check_continuation.sh [<ricochet binary> [<source dir>]]   (default: build/apps/ricochet of this tree)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-R="${1:-$here/../../build/apps/ricochet}"
-source "${2:-$here/../..}/tests/support/cli_lib.sh"
+R="$(realpath "${1:-$here/../../build/apps/ricochet}")"
+source "$(realpath "${2:-$here/../..}")/tests/support/cli_lib.sh"
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
