@@ -55,7 +55,7 @@ inline void prefetchLine(const void* address) {
 #endif
 }
 
-/// Asks for the records of the n partners a list or row of packed entries names (they are about to be read).
+/// Prefetches the records of the n partners a list or row of packed entries names (they are about to be read).
 /// Unrolled by 4: the loop's own counting and branching was a third of its instructions. (Tried and dropped:
 /// steps of 4 on past the end, either to the stale words after a list, 0.98 side by side for lines
 /// nobody reads, or repeating the last entry, which had 2 fewer mispredicted branches per collision but 100 more
