@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# DSMC of the Enskog equation through the command line: the three commands at a small size, the JSON
+# DSMC of the Enskog equation through the command line: the three commands of doc/dsmc.md at a small size, the JSON
 # summary's keys, and exact continuation (2k collisions in one run vs k + k, and by --time) compared by cmp.
 # Usage: dsmc.sh <ricochet binary> <source dir>
 set -euo pipefail
@@ -7,7 +7,7 @@ R=$1
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$2/tests/support/cli_lib.sh"
 
 "$R" init --dsmc --samples 500 --density 0.9 --alpha 0.4 --shear-rate 1 --seed 3 -o dsmc.xml.gz >init.out
 grep -q "N = 500" init.out || fail "init: unexpected report: $(cat init.out)"
