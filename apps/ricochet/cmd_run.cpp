@@ -12,46 +12,180 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <map>
+#include <optional>
 #include <unistd.h>
 
 namespace ricochet::cli {
 
 namespace {
 
+namespace fs = std::filesystem;
+
 volatile std::sig_atomic_t gSignals = 0;
 volatile std::sig_atomic_t gSignalNumber = 0;
 
 void onSignal(int number) {
-    // First signal: finish the current event, save the state and the results. Second: leave at once.
-    if (gSignals > 0) _exit(kInterrupted);
+    // First signal: finish the current event, save the state and the results. Second: leave at once, saying so
+    // (write(2) and unlink(2) only: async-signal-safe), without the temporary of a save in progress.
+    if (gSignals > 0) {
+        static const char message[] =
+            "ricochet run: a second signal: stopped at once; what was not yet saved is not written (files already "
+            "there are untouched)\n";
+        removeTemporariesNow();
+        [[maybe_unused]] const auto written = ::write(STDERR_FILENO, message, sizeof message - 1);
+        _exit(kSecondSignal);
+    }
     gSignals = 1;
     gSignalNumber = number;
     Scheduler::requestStop();
 }
 
-/// Numbered snapshots <stem>.snapshot-<collisions>.xml.gz with matching partial results; keeps the last K.
+/// Numbered snapshots <stem>.snapshot-<collisions>.xml.gz with matching partial results; keeps the last K
+/// (0: all). Snapshots by time can come closer than one collision: the second of two at the same count is
+/// <stem>.snapshot-<collisions>_2, and so on, so no snapshot takes the name of another and the one just
+/// written is never the one pruned.
 class Snapshots {
 public:
     Snapshots(std::string stem, int keep) : stem_(std::move(stem)), keep_(keep) {}
     void write(const System& system, const Results& partial, std::uint64_t collisions) {
-        char number[32];
-        std::snprintf(number, sizeof number, "%012llu", (unsigned long long)collisions);
-        const std::string base = stem_ + ".snapshot-" + number;
+        repeat_ = collisions == lastCollisions_ ? repeat_ + 1 : 1;
+        lastCollisions_ = collisions;
+        const std::string base = name(collisions, repeat_);
         writeAtomically(base + ".results.xml", partial.toXml());
         saveState(system, base + ".xml.gz");  // state last: a snapshot with a state always has its results
         written_.push_back(base);
-        while (keep_ > 0 && int(written_.size()) > keep_) {
+        while (keep_ > 0 && written_.size() > std::size_t(keep_)) {
             std::remove((written_.front() + ".xml.gz").c_str());
             std::remove((written_.front() + ".results.xml").c_str());
             written_.erase(written_.begin());
         }
     }
+    /// What every snapshot's name starts with (for the stale-temporary cleanup).
+    std::string prefix() const { return stem_ + ".snapshot-"; }
 
 private:
+    std::string name(std::uint64_t collisions, int repeat) const {
+        char number[48];
+        if (repeat > 1) std::snprintf(number, sizeof number, "%012llu_%d", (unsigned long long)collisions, repeat);
+        else std::snprintf(number, sizeof number, "%012llu", (unsigned long long)collisions);
+        return prefix() + number;
+    }
+
     std::string stem_;
     int keep_;
     std::vector<std::string> written_;
+    std::uint64_t lastCollisions_ = UINT64_MAX;
+    int repeat_ = 0;
 };
+
+/// More collisions than this in one command is a mistake (10^15 take months at the fastest rates), and it
+/// keeps every count below 2^63 even with --equilibrate added.
+constexpr long long kMaxCollisions = 1'000'000'000'000'000LL;
+
+/// Options that would make a run that cannot advance or end: a message naming the option and the value, or
+/// nothing. `now` is the state's simulated time.
+std::optional<std::string> refuseStalledRun(const po::variables_map& vm, double now) {
+    for (const char* name : {"collisions", "equilibrate"})
+        if (vm.count(name) && vm[name].as<long long>() > kMaxCollisions)
+            return "--" + std::string(name) + " " + std::to_string(vm[name].as<long long>()) +
+                   ": more than 10^15 collisions in one run (run in pieces)";
+    if (vm.count("time") && !std::isfinite(vm["time"].as<double>()))
+        return "--time " + formatDouble(vm["time"].as<double>()) + ": must be a finite time";
+    if (vm.count("keep") && vm["keep"].as<int>() < 1)
+        return "--keep " + std::to_string(vm["keep"].as<int>()) + ": must be at least 1 (the newest snapshot is always kept)";
+    if (vm.count("snapshot-every-time")) {
+        const double every = vm["snapshot-every-time"].as<double>();
+        if (!(every > 0) || !std::isfinite(every))
+            return "--snapshot-every-time " + formatDouble(every) + ": must be a positive finite time";
+        // The clock's resolution grows with the time: the interval must still move it at the run's end.
+        const double end = vm.count("time") ? vm["time"].as<double>() : now;
+        for (const double t : {now, end})
+            if (!(t + every > t))
+                return "--snapshot-every-time " + formatDouble(every) + ": too small to advance the clock at t = " +
+                       formatDouble(t) + " (its resolution there is " +
+                       formatDouble(std::nextafter(t, INFINITY) - t) + ")";
+    }
+    return std::nullopt;
+}
+
+/// The snapshot time after `t`; a run that has grown past the time where the interval still moves the clock
+/// fails rather than writing snapshots at one instant without end.
+double nextSnapshotAfter(double t, double every) {
+    if (!(t + every > t))
+        throw RunError("--snapshot-every-time " + formatDouble(every) + " no longer advances the clock at t = " + formatDouble(t));
+    return t + every;
+}
+
+/// One file a run writes, with what names it in messages.
+struct NamedOutput {
+    std::string path;
+    std::string what;  ///< "-o", "--results", "Trajectory file", ...
+    bool append = false;
+};
+
+/// An existing target that is not a regular file (/dev/stdout, a pipe): written in place, and shared freely.
+bool isDevice(const std::string& path) {
+    std::error_code error;
+    const auto status = fs::status(path, error);
+    return !error && fs::exists(status) && !fs::is_regular_file(status) && !fs::is_directory(status);
+}
+
+std::string canonical(const std::string& path) {
+    std::error_code error;
+    const fs::path resolved = fs::weakly_canonical(fs::absolute(path, error), error);
+    return error ? path : resolved.lexically_normal().string();  // "sub/../x" of a missing x stays unresolved
+}
+
+/// Why the run's outputs cannot be written as asked, or nothing: an empty name; two outputs on one file;
+/// an output other than -o on the input (-o on the input continues it in place); an existing file that a
+/// plugin would write anew, without --force. Paths are compared in their canonical form (./a is a).
+std::optional<std::string> checkOutputPaths(const std::string& input, const std::vector<NamedOutput>& outputs,
+                                            bool force) {
+    const std::string source = canonical(input);
+    std::map<std::string, std::string> seen;  // canonical path -> what writes it
+    for (const auto& o : outputs) {
+        if (o.path.empty()) return o.what + " \"\": an output file name is empty";
+        if (isDevice(o.path)) continue;
+        const std::string path = canonical(o.path);
+        if (o.what != "-o" && path == source)
+            return o.what + " " + o.path + ": is the input state " + input + " (it would be destroyed)";
+        const auto [it, fresh] = seen.emplace(path, o.what);
+        if (!fresh) return o.what + " " + o.path + ": is also the file of " + it->second + " (one would destroy the other)";
+    }
+    if (!force)
+        for (const auto& o : outputs)
+            if (!o.append && o.what != "-o" && o.what != "--results" && o.what != "--summary" && fs::exists(o.path) &&
+                !isDevice(o.path))
+                return o.what + " " + o.path + ": the file exists and this run would replace it; give --force to "
+                       "replace it, or choose another name";
+    return std::nullopt;
+}
+
+/// The files the outputs of the state will write, as each declares them (Output::plannedFiles). An output
+/// that came with a state that has already run continues its files; one added by --add-output starts anew.
+std::vector<NamedOutput> plannedOutputFiles(System& system, std::size_t loadedOutputs) {
+    const bool ranBefore = system.collisions > 0 || system.simTime() > 0;
+    std::vector<NamedOutput> files;
+    for (std::size_t k = 0; k < system.outputs.size(); ++k) {
+        Output& output = *system.outputs[k];
+        for (const auto& file : output.plannedFiles(ranBefore && k < loadedOutputs))
+            files.push_back({file.path, output.type() + " file", file.append});
+    }
+    return files;
+}
+
+/// A SIGKILL during a save leaves <target>.tmp.<pid>: those of this run's targets whose writer is gone are
+/// removed before it starts.
+void removeStaleTemporaries(const std::vector<NamedOutput>& outputs, const std::string& snapshotPrefix, bool quiet) {
+    std::vector<std::string> prefixes{snapshotPrefix};
+    for (const auto& o : outputs)
+        if (!o.path.empty()) prefixes.push_back(o.path + ".tmp.");
+    for (const auto& prefix : prefixes)
+        for (const auto& removed : ricochet::removeStaleTemporaries(prefix))
+            if (!quiet) std::fprintf(stderr, "ricochet run: removed %s, left by a process that is gone\n", removed.c_str());
+}
 
 /// The scheduler of a loaded state; what stops it starting (e.g. a box too small for its cells) names the file.
 Scheduler startScheduler(System& system, const std::string& input) {
@@ -140,7 +274,8 @@ int run(const std::vector<std::string>& args) {
          "first run N collisions, then reset every output's statistics (not counted in --collisions)")
         ("snapshot-every-collisions", po::value<long long>(), "write a numbered state and partial results every N collisions")
         ("snapshot-every-time", po::value<double>(), "... and/or every T of simulated time")
-        ("keep", po::value<int>(), "keep only the last K snapshots")
+        ("keep", po::value<int>(), "keep only the last K snapshots (K >= 1)")
+        ("force", "let outputs (CSV files, a trajectory) replace existing files of theirs")
         ("quiet,q", "no progress line");
     po::positional_options_description positional;
     positional.add("input", 1);
@@ -152,6 +287,10 @@ int run(const std::vector<std::string>& args) {
     }
     const std::string input = vm["input"].as<std::string>();
     std::unique_ptr<System> system = loadState(input);
+    if (auto refusal = refuseStalledRun(vm, system->simTime())) {
+        std::fprintf(stderr, "ricochet run: %s\n", refusal->c_str());
+        return kUsage;
+    }
     for (const char* name : {"collisions", "seed", "snapshot-every-collisions", "equilibrate"})
         if (vm.count(name) && vm[name].as<long long>() < (std::string(name) == "seed" ? 0 : 1)) {
             std::fprintf(stderr, "ricochet run: --%s %lld: must be %s\n", name, vm[name].as<long long>(),
@@ -159,6 +298,7 @@ int run(const std::vector<std::string>& args) {
             return kUsage;
         }
     if (vm.count("seed")) system->reseed(std::uint64_t(vm["seed"].as<long long>()));
+    const std::size_t loadedOutputs = system->outputs.size();
     if (vm.count("add-output"))
         for (const auto& spec : vm["add-output"].as<std::vector<std::string>>()) addPluginSpec(*system, "Output", spec);
 
@@ -175,9 +315,19 @@ int run(const std::vector<std::string>& args) {
     const std::string output = vm.count("output") ? vm["output"].as<std::string>() : "";
     const std::string resultsPath =
         vm.count("results") ? vm["results"].as<std::string>() : stem(output.empty() ? input : output) + ".results.xml";
+    std::vector<NamedOutput> outputs{{resultsPath, "--results"}};
+    if (vm.count("output")) outputs.insert(outputs.begin(), {output, "-o"});
+    if (vm.count("summary")) outputs.push_back({vm["summary"].as<std::string>(), "--summary"});
+    for (auto& file : plannedOutputFiles(*system, loadedOutputs)) outputs.push_back(std::move(file));
+    if (auto refusal = checkOutputPaths(input, outputs, vm.count("force") > 0)) {
+        std::fprintf(stderr, "ricochet run: %s\n", refusal->c_str());
+        return kUsage;
+    }
     // Every output must be writable before the run starts, not found unwritable at its end.
-    for (const std::string& path : {output, resultsPath, vm.count("summary") ? vm["summary"].as<std::string>() : ""})
-        if (!path.empty()) checkWritable(path);
+    for (const auto& o : outputs) checkWritable(o.path);
+    const std::string snapshotStem = stem(output.empty() ? input : output);
+    removeStaleTemporaries(outputs, snapshotStem + ".snapshot-", vm.count("quiet") > 0);
+    if (output.empty()) removeStaleTemporaries({{stem(input) + ".interrupted.xml.gz", ""}}, "", true);
 
     Scheduler scheduler = startScheduler(*system, input);
     std::signal(SIGINT, onSignal);
@@ -189,13 +339,9 @@ int run(const std::vector<std::string>& args) {
 
     // Snapshots: the run proceeds in chunks that end at each snapshot; stopping and going on inside one
     // scheduler changes nothing, so every snapshot is exactly the state an uninterrupted run passes through.
-    Snapshots snapshots(stem(output.empty() ? input : output), vm.count("keep") ? vm["keep"].as<int>() : 0);
+    Snapshots snapshots(snapshotStem, vm.count("keep") ? vm["keep"].as<int>() : 0);
     const std::uint64_t everyCollisions = vm.count("snapshot-every-collisions") ? std::uint64_t(vm["snapshot-every-collisions"].as<long long>()) : 0;
     const double everyTime = vm.count("snapshot-every-time") ? vm["snapshot-every-time"].as<double>() : 0;
-    if (vm.count("snapshot-every-time") && !(everyTime > 0)) {
-        std::fprintf(stderr, "ricochet run: --snapshot-every-time must be positive\n");
-        return kUsage;
-    }
     std::string failure;
     try {
         if (vm.count("equilibrate")) {
@@ -213,7 +359,7 @@ int run(const std::vector<std::string>& args) {
             scheduler.run(chunk, progress);
             const bool finished = scheduler.runCollisions() >= stop.collisions || system->simTime() >= stop.time;
             if (Scheduler::stopRequested() || finished) break;
-            if (system->simTime() >= nextSnapshotTime) nextSnapshotTime += everyTime;
+            if (system->simTime() >= nextSnapshotTime) nextSnapshotTime = nextSnapshotAfter(nextSnapshotTime, everyTime);
             scheduler.exportEvents();
             Results partial;
             scheduler.report(partial);
@@ -225,8 +371,6 @@ int run(const std::vector<std::string>& args) {
         failure = e.what();
     }
     if (!quiet && terminal) std::fputc('\n', stderr);
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
 
     // A plugin that found the run cannot meaningfully go on (inelastic collapse) stopped it after a complete
     // event: the state is consistent and is saved for inspection like an interrupted one.
@@ -237,7 +381,11 @@ int run(const std::vector<std::string>& args) {
     scheduler.exportEvents();
     if (!statePath.empty()) saveState(*system, statePath);
     Results results;
-    scheduler.report(results);
+    try {
+        scheduler.report(results);
+    } catch (const WriteError& e) {  // an output's files (CSV, trajectory): the results say so, the run failed
+        failure += (failure.empty() ? "" : "; ") + std::string(e.what());
+    }
     if (!failure.empty()) results.text("run", "failure", failure);
     if (!diagnosis.empty()) results.text("run", "stopped", diagnosis);
     if (gSignals) results.text("run", "interrupted", "stopped by signal after " + std::to_string(scheduler.runCollisions()) + " collisions");
@@ -245,6 +393,9 @@ int run(const std::vector<std::string>& args) {
     std::vector<std::pair<std::string, std::string>> reports{{resultsPath, results.toXml()}};
     if (vm.count("summary")) reports.emplace_back(vm["summary"].as<std::string>(), results.toJson());
     writeAtomically(reports);
+    // Only now: a second signal during the saves above must still find the handler (message, no temporary).
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
     if (!quiet) printResults(results, input, scheduler, resultsPath);
     if (!failure.empty()) {
         std::fprintf(stderr, "ricochet run: run failed: %s%s\n", failure.c_str(),

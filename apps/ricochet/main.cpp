@@ -52,6 +52,9 @@ int main(int argc, char** argv) {
     } catch (const ricochet::InputError& e) {
         std::fprintf(stderr, "ricochet %s: error: %s\n", command.c_str(), e.what());
         return kBadInput;
+    } catch (const ricochet::WriteError& e) {  // before RunError, which it is: not "run failed" for init or edit
+        std::fprintf(stderr, "ricochet %s: error: %s\n", command.c_str(), e.what());
+        return kRunFailed;
     } catch (const ricochet::RunError& e) {
         std::fprintf(stderr, "ricochet %s: run failed: %s\n", command.c_str(), e.what());
         return kRunFailed;

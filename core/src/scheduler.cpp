@@ -379,7 +379,16 @@ void Scheduler::report(Results& results) const {
     results.scalar("run", "wall_time", wallSeconds_);
     results.scalar("run", "collisions_per_second", wallSeconds_ > 0 ? double(runCollisions_) / wallSeconds_ : 0.0);
     results.scalar("run", "particles", double(sys_.size()));
-    for (const auto& o : sys_.outputs) o->onRunEnd(sys_.now, results);
+    // An output that cannot write its files fails the run, but the others still report.
+    std::string failed;
+    for (const auto& o : sys_.outputs) {
+        try {
+            o->onRunEnd(sys_.now, results);
+        } catch (const WriteError& e) {
+            failed += (failed.empty() ? "" : "; ") + std::string(e.what());
+        }
+    }
+    if (!failed.empty()) throw WriteError(failed);
 }
 
 }  // namespace ricochet

@@ -23,7 +23,12 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <csignal>
+#include <dirent.h>
+#include <memory>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/types.h>
 #include <unistd.h>
 
 namespace ricochet {
@@ -341,10 +346,48 @@ void writeAtomically(const std::vector<std::pair<std::string, std::string>>& fil
 }
 
 namespace {
+
+/// The temporaries being written at this moment, where a signal handler can reach them without allocating:
+/// removeTemporariesNow() unlinks every armed slot. A slot is filled before its flag is set and its flag is
+/// cleared before it is reused, so the handler never reads a half-written name.
+struct TemporarySlot {
+    char path[4096];
+    volatile std::sig_atomic_t armed;
+};
+TemporarySlot gTemporaries[8];
+
+/// Records `path` as a temporary in progress until it goes out of scope (rename or removal done). A name too
+/// long for a slot, or more temporaries than slots, are simply not recorded: the stale-temporary cleanup of
+/// the next run still finds them.
+class TrackedTemporary {
+public:
+    explicit TrackedTemporary(const std::string& path) {
+        if (path.size() >= sizeof gTemporaries[0].path) return;
+        for (auto& slot : gTemporaries)
+            if (!slot.armed) {
+                std::memcpy(slot.path, path.c_str(), path.size() + 1);
+                slot.armed = 1;
+                slot_ = &slot;
+                return;
+            }
+    }
+    ~TrackedTemporary() {
+        if (slot_) slot_->armed = 0;
+    }
+    TrackedTemporary(const TrackedTemporary&) = delete;
+    TrackedTemporary& operator=(const TrackedTemporary&) = delete;
+
+private:
+    TemporarySlot* slot_ = nullptr;
+};
+
+std::string temporaryName(const std::string& path) { return path + ".tmp." + std::to_string(::getpid()); }
+
 void writeProducedAtomically(const std::vector<std::pair<std::string, Producer>>& files) {
     // Phase 1: every file to a temporary next to its target (or in place, for devices and pipes). Any failure
     // removes the temporaries written so far: no target has been touched yet.
     std::vector<std::string> temporaries(files.size());
+    std::vector<std::unique_ptr<TrackedTemporary>> tracked;
     auto abandon = [&](std::size_t upTo) {
         for (std::size_t k = 0; k < upTo; ++k)
             if (!temporaries[k].empty()) std::remove(temporaries[k].c_str());
@@ -356,7 +399,10 @@ void writeProducedAtomically(const std::vector<std::pair<std::string, Producer>>
             throw InputError(path + ": cannot write: it is a directory");
         }
         const bool inPlace = isSpecialFile(path);
-        if (!inPlace) temporaries[k] = path + ".tmp." + std::to_string(::getpid());
+        if (!inPlace) {
+            temporaries[k] = temporaryName(path);
+            tracked.push_back(std::make_unique<TrackedTemporary>(temporaries[k]));
+        }
         int error = 0;
         try {
             error = writeFile(inPlace ? path : temporaries[k], data, !inPlace);
@@ -369,7 +415,7 @@ void writeProducedAtomically(const std::vector<std::pair<std::string, Producer>>
             temporaries[k].clear();
             abandon(k);
             std::string others = files.size() > 1 ? "; no output of this command was replaced" : "";
-            throw InputError(path + ": write failed (" + std::strerror(error) + "); the previous file is untouched" + others);
+            throw WriteError(path + ": write failed (" + std::strerror(error) + "); the previous file is untouched" + others);
         }
     }
     // Phase 2: rename each temporary over its target (atomic per file).
@@ -379,12 +425,49 @@ void writeProducedAtomically(const std::vector<std::pair<std::string, Producer>>
             const int e = errno;
             for (std::size_t j = k; j < files.size(); ++j)
                 if (!temporaries[j].empty()) std::remove(temporaries[j].c_str());
-            throw InputError(files[k].first + ": cannot replace (" + std::strerror(e) + ")");
+            throw WriteError(files[k].first + ": cannot replace (" + std::strerror(e) + ")");
         }
     }
 }
 
+/// The process that wrote temporary `name` (its ".tmp.<pid>" ending), or 0 if the name has no such ending.
+pid_t writerOf(const std::string& name) {
+    const auto mark = name.rfind(".tmp.");
+    if (mark == std::string::npos || mark + 5 >= name.size()) return 0;
+    long long pid = 0;
+    for (std::size_t k = mark + 5; k < name.size(); ++k) {
+        if (name[k] < '0' || name[k] > '9' || pid > 1'000'000'000) return 0;
+        pid = pid * 10 + (name[k] - '0');
+    }
+    return pid > 0 ? pid_t(pid) : 0;
+}
+
 }  // namespace
+
+void removeTemporariesNow() noexcept {
+    for (auto& slot : gTemporaries)
+        if (slot.armed) ::unlink(slot.path);
+}
+
+std::vector<std::string> removeStaleTemporaries(const std::string& targetPrefix) {
+    const std::string folder = folderOf(targetPrefix);
+    const auto slash = targetPrefix.rfind('/');
+    const std::string start = slash == std::string::npos ? targetPrefix : targetPrefix.substr(slash + 1);
+    std::vector<std::string> removed;
+    DIR* dir = ::opendir(folder.c_str());
+    if (!dir) return removed;
+    while (const dirent* entry = ::readdir(dir)) {
+        const std::string name = entry->d_name;
+        if (name.compare(0, start.size(), start) != 0) continue;
+        const pid_t pid = writerOf(name);
+        // Only a writer known to be gone: a live process (or one of another user, EPERM) may be writing it.
+        if (pid == 0 || pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+        const std::string path = slash == std::string::npos ? name : targetPrefix.substr(0, slash + 1) + name;
+        if (!isSpecialFile(path) && !isDirectory(path) && std::remove(path.c_str()) == 0) removed.push_back(path);
+    }
+    ::closedir(dir);
+    return removed;
+}
 
 void writeAtomically(const std::string& path, const std::string& bytes) { writeAtomically({{path, bytes}}); }
 

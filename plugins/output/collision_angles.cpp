@@ -27,16 +27,21 @@ public:
 
     CollisionAngles(const Config& config, const System& system)
         : sys_(system), bins_(config.integer("bins")), threshold_(config.real("plane_threshold")),
-          block_(config.integer("block_collisions")), csvPrefix_(config.text("csv_prefix")) {
+          block_(config.integer("block_collisions")), csv_(config.text("csv_prefix")) {
         reset();
     }
 
     const PluginSchema& schema() const override { return describe(); }
     void save(ConfigWriter& out) const override {
-        out.set("bins", bins_).set("plane_threshold", threshold_).set("block_collisions", block_).set("csv_prefix", csvPrefix_);
+        out.set("bins", bins_).set("plane_threshold", threshold_).set("block_collisions", block_).set("csv_prefix", csv_.prefix());
     }
     unsigned hooks() const override { return Collisions; }
 
+    std::vector<OutputFile> plannedFiles(bool continuing) override {
+        std::vector<std::string> tables{"cos_theta"};
+        if (threshold_ > 0) tables.push_back("cos_theta_xy_plane");
+        return csv_.plan("CollisionAngles", tables, continuing, sys_.collisions);
+    }
     void onRunStart(double, const RunInfo&) override { reset(); }
     void onReset() override { reset(); }
 
@@ -63,10 +68,10 @@ public:
     void onRunEnd(double, Results& results) override {
         const std::string header = dist::statePoint(sys_, results, "CollisionAngles");
         dist::emit(results, "CollisionAngles", dist::tabulate("cos_theta", all_, dist::reference::isotropicContact),
-                   csvPrefix_, header);
+                   csv_, header);
         if (threshold_ > 0)
             dist::emit(results, "CollisionAngles",
-                       dist::tabulate("cos_theta_xy_plane", plane_, dist::reference::isotropicContact), csvPrefix_,
+                       dist::tabulate("cos_theta_xy_plane", plane_, dist::reference::isotropicContact), csv_,
                        header + " |r_hat_z|<" + formatDouble(threshold_));
         const auto e = sums_.estimate([](const std::vector<double>& s) { return std::vector<double>{s[0] / s[1]}; });
         results.scalar("CollisionAngles", "mean_cos_theta", e.value[0], e.error[0]);
@@ -88,7 +93,7 @@ private:
     long long bins_;
     double threshold_;
     long long block_;
-    std::string csvPrefix_;
+    dist::CsvFiles csv_;
     dist::Histogram all_, plane_;
     BlockAverage sums_;
     std::uint64_t inBlock_ = 0, blockSize_ = 1;

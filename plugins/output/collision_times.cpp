@@ -35,7 +35,7 @@ public:
     CollisionTimes(const Config& config, const System& system)
         : sys_(system), nText_(config.text("n")), range_(config.real("range")), bins_(config.integer("bins")),
           fineRange_(config.real("fine_range")), fineBins_(config.integer("fine_bins")),
-          csvPrefix_(config.text("csv_prefix")) {
+          csv_(config.text("csv_prefix")) {
         std::string list = nText_;  // ',' or ';' or '+' ('1;5;10' fits in --add-output TYPE:name=value,...)
         for (char& ch : list)
             if (ch == ';' || ch == '+') ch = ',';
@@ -56,7 +56,7 @@ public:
     const PluginSchema& schema() const override { return describe(); }
     void save(ConfigWriter& out) const override {
         out.set("n", nText_).set("range", range_).set("bins", bins_).set("fine_range", fineRange_)
-            .set("fine_bins", fineBins_).set("csv_prefix", csvPrefix_);
+            .set("fine_bins", fineBins_).set("csv_prefix", csv_.prefix());
     }
     unsigned hooks() const override { return Collisions | Prefetches; }
     /// Each particle's ring and count are read at random at its collisions: asked for a few events ahead.
@@ -65,6 +65,15 @@ public:
         __builtin_prefetch(counts_.data() + i, 1);
     }
 
+    std::vector<OutputFile> plannedFiles(bool continuing) override {
+        std::vector<std::string> tables;
+        for (int n : ns_) {
+            tables.push_back("time_" + std::to_string(n));
+            if (n == 1) tables.push_back("time_1_short");
+        }
+        for (const char* table : {"free_path", "free_path_short"}) tables.push_back(table);
+        return csv_.plan("CollisionTimes", tables, continuing, sys_.collisions);
+    }
     void onRunStart(double now, const RunInfo&) override {
         reset();
         start_ = now;
@@ -92,14 +101,14 @@ public:
             auto& s = samplers_[k];
             s.finish();
             const std::string name = "time_" + std::to_string(ns_[k]);
-            dist::emit(results, section, s.coarse(name, dist::reference::gamma(ns_[k]), tAvg), csvPrefix_,
+            dist::emit(results, section, s.coarse(name, dist::reference::gamma(ns_[k]), tAvg), csv_,
                        header + " n=" + std::to_string(ns_[k]));
-            if (ns_[k] == 1) dist::emit(results, section, s.fine(name + "_short", dist::reference::exponential, tAvg), csvPrefix_, header);
+            if (ns_[k] == 1) dist::emit(results, section, s.fine(name + "_short", dist::reference::exponential, tAvg), csv_, header);
         }
         paths_.finish();
         results.scalar(section, "mean_free_path", paths_.mean());
-        dist::emit(results, section, paths_.coarse("free_path", dist::reference::exponential), csvPrefix_, header);
-        dist::emit(results, section, paths_.fine("free_path_short", dist::reference::exponential), csvPrefix_, header);
+        dist::emit(results, section, paths_.coarse("free_path", dist::reference::exponential), csv_, header);
+        dist::emit(results, section, paths_.fine("free_path_short", dist::reference::exponential), csv_, header);
     }
 
 private:
@@ -154,7 +163,7 @@ private:
     long long bins_;
     double fineRange_;
     long long fineBins_;
-    std::string csvPrefix_;
+    dist::CsvFiles csv_;
     std::vector<int> ns_;
     std::size_t ring_ = 1;
     std::vector<double> times_;

@@ -27,7 +27,7 @@ public:
     EnergyLoss(const Config& config, const System& system)
         : sys_(system), range_(config.real("range")), bins_(config.integer("bins")),
           fineRange_(config.real("fine_range")), fineBins_(config.integer("fine_bins")),
-          csvPrefix_(config.text("csv_prefix")) {
+          csv_(config.text("csv_prefix")) {
         if (!(range_ > 0)) config.fail("range", "must be positive");
         if (!(fineRange_ > 0)) config.fail("fine_range", "must be positive");
         reset();
@@ -36,10 +36,14 @@ public:
     const PluginSchema& schema() const override { return describe(); }
     void save(ConfigWriter& out) const override {
         out.set("range", range_).set("bins", bins_).set("fine_range", fineRange_).set("fine_bins", fineBins_)
-            .set("csv_prefix", csvPrefix_);
+            .set("csv_prefix", csv_.prefix());
     }
     unsigned hooks() const override { return Collisions; }
 
+    std::vector<OutputFile> plannedFiles(bool continuing) override {
+        return csv_.plan("EnergyLoss", {"normal_speed2", "normal_speed2_small", "energy_loss", "energy_loss_small"},
+                         continuing, sys_.collisions);
+    }
     void onRunStart(double, const RunInfo&) override { reset(); }
     void onReset() override { reset(); }
 
@@ -54,13 +58,13 @@ public:
         energy_.finish();
         normal_.finish();
         const auto& exponential = dist::reference::exponential;
-        dist::emit(results, section, normal_.coarse("normal_speed2", exponential), csvPrefix_, header);
-        dist::emit(results, section, normal_.fine("normal_speed2_small", exponential), csvPrefix_, header);
+        dist::emit(results, section, normal_.coarse("normal_speed2", exponential), csv_, header);
+        dist::emit(results, section, normal_.fine("normal_speed2_small", exponential), csv_, header);
         results.scalar(section, "mean_normal_speed2", normal_.mean());
         results.scalar(section, "mean_energy_loss", energy_.mean());
         if (energy_.count() > 0 && !energy_.degenerate()) {
-            dist::emit(results, section, energy_.coarse("energy_loss", exponential), csvPrefix_, header);
-            dist::emit(results, section, energy_.fine("energy_loss_small", exponential), csvPrefix_, header);
+            dist::emit(results, section, energy_.coarse("energy_loss", exponential), csv_, header);
+            dist::emit(results, section, energy_.fine("energy_loss_small", exponential), csv_, header);
         } else if (energy_.count() > 0) {
             results.text(section, "note",
                          "no energy is lost (elastic collisions): see normal_speed2, (r_hat.v_ij)^2 over its mean, instead");
@@ -78,7 +82,7 @@ private:
     long long bins_;
     double fineRange_;
     long long fineBins_;
-    std::string csvPrefix_;
+    dist::CsvFiles csv_;
     dist::ScaledSampler energy_, normal_;
 };
 

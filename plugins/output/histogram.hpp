@@ -3,6 +3,7 @@
 // CollisionTimes): uniform bins, an exact bin-averaged reference from its cumulative distribution, a chi^2
 // against it, results tables and CSV files. Header-only, O(1) per value.
 #include "ricochet/results.hpp"
+#include "ricochet/state_file.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
 
@@ -193,31 +194,52 @@ private:
 /// "none" (or "-") switches CSV files off; a prefix ending in '/' is a directory.
 inline bool csvEnabled(const std::string& prefix) { return !(prefix == "none" || prefix == "-"); }
 
-/// Writes the table into the results (section = plugin type) and, unless disabled, as
-/// <prefix><section>_<name>.csv with a '#' header naming the state point. chi^2 per degree of freedom goes
-/// into the results as <name>_chi2_per_dof (with <name>_dof).
-inline void emit(Results& results, const std::string& section, const Table& t, const std::string& csvPrefix,
+/// Where a distribution output's CSV files go: <prefix><section>_<table>.csv, and on a continued run
+/// <prefix><section>_<table>.from-<C>.csv (C: the state's collisions when the run starts), so that the files
+/// of the run before are never replaced: every run of a chain of continuations has its own.
+class CsvFiles {
+public:
+    explicit CsvFiles(std::string prefix) : prefix_(std::move(prefix)) {}
+    const std::string& prefix() const { return prefix_; }
+    bool enabled() const { return csvEnabled(prefix_); }
+    /// Fixes the names for the coming run and lists them (every table the output may write).
+    std::vector<OutputFile> plan(const std::string& section, const std::vector<std::string>& tables, bool continuing,
+                                 std::uint64_t collisions) {
+        suffix_ = continuing ? ".from-" + std::to_string(collisions) : "";
+        std::vector<OutputFile> files;
+        if (enabled())
+            for (const auto& table : tables) files.push_back({path(section, table), false});
+        return files;
+    }
+    std::string path(const std::string& section, const std::string& table) const {
+        return prefix_ + section + "_" + table + suffix_ + ".csv";
+    }
+
+private:
+    std::string prefix_;
+    std::string suffix_;
+};
+
+inline std::string csvText(const Table& t, const std::string& section, const std::string& header) {
+    std::string text = "# " + section + " " + t.name + ": " + header + "\n" + join(t.columns, ",") + "\n";
+    for (const auto& row : t.rows) {
+        for (std::size_t c = 0; c < row.size(); ++c) text += (c ? "," : "") + formatDouble(row[c]);
+        text += '\n';
+    }
+    return text;
+}
+
+/// Writes the table into the results (section = plugin type) and, unless disabled, as a CSV file (see
+/// CsvFiles) with a '#' header naming the state point. chi^2 per degree of freedom goes into the results as
+/// <name>_chi2_per_dof (with <name>_dof). A CSV that cannot be written is a WriteError (the run fails).
+inline void emit(Results& results, const std::string& section, const Table& t, const CsvFiles& csv,
                  const std::string& header) {
     results.table(section, t.name, t.columns, t.rows);
     if (t.dof > 0) {
         results.scalar(section, t.name + "_chi2_per_dof", t.chi2 / t.dof);
         results.scalar(section, t.name + "_dof", t.dof);
     }
-    if (!csvEnabled(csvPrefix)) return;
-    const std::string path = csvPrefix + section + "_" + t.name + ".csv";
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (!f) {
-        results.text(section, "warning", "cannot write " + path);
-        return;
-    }
-    std::fprintf(f, "# %s %s: %s\n", section.c_str(), t.name.c_str(), header.c_str());
-    std::fprintf(f, "%s\n", join(t.columns, ",").c_str());
-    for (const auto& row : t.rows) {
-        for (std::size_t c = 0; c < row.size(); ++c)
-            std::fprintf(f, "%s%s", c ? "," : "", formatDouble(row[c]).c_str());
-        std::fputc('\n', f);
-    }
-    std::fclose(f);
+    if (csv.enabled()) writeAtomically(csv.path(section, t.name), csvText(t, section, header));
 }
 
 /// Coefficient of restitution as the interaction saved it (NaN if it has none).

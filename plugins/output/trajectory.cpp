@@ -19,7 +19,9 @@
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <zlib.h>
 
 namespace ricochet {
@@ -43,7 +45,9 @@ public:
         if (!(interval_ > 0)) config.fail("interval", "must be positive");
         if (cell_ != "images" && cell_ != "box") config.fail("cell", "must be 'images' or 'box'");
     }
-    ~Trajectory() override { close(); }
+    ~Trajectory() override {
+        if (out_) gzclose(out_);
+    }
 
     const PluginSchema& schema() const override { return describe(); }
     void save(ConfigWriter& out) const override {
@@ -53,17 +57,22 @@ public:
     unsigned hooks() const override { return Samples; }
     double sampleInterval() const override { return interval_; }
 
+    /// A continued run appends its frames to those of the runs before; a first run writes the file anew.
+    std::vector<OutputFile> plannedFiles(bool continuing) override {
+        appendThisRun_ = append_ || continuing;
+        return {{file_, appendThisRun_}};
+    }
+
     void onRunStart(double, const RunInfo&) override {
         close();
         frames_ = 0;
-        const bool gz = file_.size() > 3 && file_.compare(file_.size() - 3, 3, ".gz") == 0;
-        const std::string mode = std::string(append_ ? "a" : "w") + (gz ? "b6" : "bT");  // T: no compression
-        out_ = gzopen(file_.c_str(), mode.c_str());
-        if (!out_) throw RunError("Trajectory: cannot open " + file_ + " for writing");
+        failed_ = false;
+        open(appendThisRun_);
     }
 
     void onSample(double now) override {
-        if (!out_ || (maxFrames_ > 0 && frames_ >= std::size_t(maxFrames_))) return;
+        if (failed_ || (maxFrames_ > 0 && frames_ >= std::size_t(maxFrames_))) return;
+        if (!out_) open(true);  // closed by the partial results of a snapshot: the run goes on in the same file
         const Boundary& box = *sys_.boundary;
         const Vec3 L = box.length();
         const double offset = box.slidingVelocity() != 0 ? box.offset(now) : 0.0;
@@ -99,8 +108,14 @@ public:
                           r.z(), 0.5 * s.diameter, V.x(), V.y(), V.z());
             text += line;
         }
-        if (gzwrite(out_, text.data(), unsigned(text.size())) != int(text.size()))
-            throw RunError("Trajectory: write to " + file_ + " failed");
+        if (gzwrite(out_, text.data(), unsigned(text.size())) != int(text.size())) {
+            const int error = errno;
+            int code = 0;
+            const std::string message = gzerror(out_, &code);
+            const std::string why = code == Z_ERRNO ? std::strerror(error) : message;
+            abandon();
+            throw WriteError("Trajectory: " + file_ + ": write failed (" + why + ")");
+        }
         ++frames_;
     }
 
@@ -111,9 +126,28 @@ public:
     }
 
 private:
+    void open(bool append) {
+        const bool gz = file_.size() > 3 && file_.compare(file_.size() - 3, 3, ".gz") == 0;
+        const std::string mode = std::string(append ? "a" : "w") + (gz ? "b6" : "bT");  // T: no compression
+        out_ = gzopen(file_.c_str(), mode.c_str());
+        if (!out_) throw WriteError("Trajectory: cannot open " + file_ + " for writing (" + std::strerror(errno) + ")");
+    }
+    /// The buffered frames reach the file here: a full disk may first show now.
     void close() {
-        if (out_) gzclose(out_);
+        if (!out_) return;
+        const int status = gzclose(out_);
         out_ = nullptr;
+        if (status != Z_OK) {
+            failed_ = true;
+            throw WriteError("Trajectory: " + file_ + ": write failed (" +
+                             (status == Z_ERRNO ? std::strerror(errno) : "zlib error " + std::to_string(status)) + ")");
+        }
+    }
+    /// After a failed write the file is given up for the rest of the run: the failure is reported once.
+    void abandon() {
+        gzclose(out_);
+        out_ = nullptr;
+        failed_ = true;
     }
 
     const System& sys_;
@@ -122,6 +156,8 @@ private:
     long long maxFrames_;
     bool append_;
     std::string cell_;
+    bool appendThisRun_ = append_;
+    bool failed_ = false;
     gzFile out_ = nullptr;
     std::size_t frames_ = 0;
 };

@@ -25,7 +25,7 @@ public:
 
     VelocityDistribution(const Config& config, const System& system)
         : sys_(system), interval_(config.real("interval")), range_(config.real("range")),
-          bins_(config.integer("bins")), csvPrefix_(config.text("csv_prefix")) {
+          bins_(config.integer("bins")), csv_(config.text("csv_prefix")) {
         if (!(interval_ > 0)) config.fail("interval", "must be positive");
         if (!(range_ > 0)) config.fail("range", "must be positive");
         reset();
@@ -33,11 +33,14 @@ public:
 
     const PluginSchema& schema() const override { return describe(); }
     void save(ConfigWriter& out) const override {
-        out.set("interval", interval_).set("range", range_).set("bins", bins_).set("csv_prefix", csvPrefix_);
+        out.set("interval", interval_).set("range", range_).set("bins", bins_).set("csv_prefix", csv_.prefix());
     }
     unsigned hooks() const override { return Samples; }
     double sampleInterval() const override { return interval_; }
 
+    std::vector<OutputFile> plannedFiles(bool continuing) override {
+        return csv_.plan("VelocityDistribution", {"vx", "vy", "vz"}, continuing, sys_.collisions);
+    }
     void onRunStart(double, const RunInfo&) override { reset(); }
     void onReset() override { reset(); }
 
@@ -70,7 +73,7 @@ public:
         const char* names[3] = {"vx", "vy", "vz"};
         for (int a = 0; a < 3; ++a)
             dist::emit(results, "VelocityDistribution", dist::tabulate(names[a], histograms_[a], dist::reference::gaussian),
-                       csvPrefix_, header);
+                       csv_, header);
         auto derive = [](const std::vector<double>& s) {
             std::vector<double> k(3, NAN);
             for (int a = 0; a < 3; ++a)
@@ -92,7 +95,7 @@ private:
     const System& sys_;
     double interval_, range_;
     long long bins_;
-    std::string csvPrefix_;
+    dist::CsvFiles csv_;
     dist::Histogram histograms_[3];
     BlockAverage moments_;
     std::vector<Vec3> velocities_;

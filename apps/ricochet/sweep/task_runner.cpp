@@ -232,6 +232,7 @@ public:
         TaskLock lock(dir_);
         if (!lock.held()) return {Outcome::Busy, "another worker holds " + dir_ + "/lock"};
         fs::remove(dir_ + "/failed.txt");
+        removeStaleTemporaries(dir_ + "/");  // a worker killed during a save leaves <file>.tmp.<pid> behind
         long done = lastFinishedSegment(dir_, segments_.size());
         logUnloggedSegments(dir_ + "/history.log", done);
         appendLine(dir_ + "/history.log", done < 0 ? "start" : "resume after segment " + std::to_string(done));
@@ -288,7 +289,8 @@ private:
         const auto& s = segments_[k - 1];
         auto argv = command("run");
         argv.insert(argv.end(), {from, "--collisions", std::to_string(s.collisions), "-o", stem + ".partial.xml.gz",
-                                 "--results", stem + ".partial.results.xml", "--summary", stem + ".partial.json", "-q"});
+                                 "--results", stem + ".partial.results.xml", "--summary", stem + ".partial.json", "-q",
+                                 "--force"});  // a piece run again replaces the output files of its stopped attempt
         if (!step(argv, "segment " + std::to_string(k) + " (ricochet run)")) return false;
         // State first, summary last: the summary's presence is what marks the piece finished.
         fs::rename(stem + ".partial.xml.gz", stem + ".xml.gz");

@@ -16,4 +16,11 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+/// An output that could not be written (a full disk, a failed rename): the work was done but not kept, so the
+/// command failed (exit status 1), whatever file it was.
+class WriteError : public RunError {
+public:
+    using RunError::RunError;
+};
+
 }  // namespace ricochet

@@ -264,6 +264,13 @@ struct RunInfo {
     double targetTime = INFINITY;
 };
 
+/// A file an output writes in a run. `append`: the run adds to what the file holds (a continued trajectory);
+/// otherwise the run writes it whole, and `run` refuses to replace an existing one without --force.
+struct OutputFile {
+    std::string path;
+    bool append = false;
+};
+
 /// Measures and reports. Hooks that a plugin does not ask for are never called.
 class Output : public Plugin {
 public:
@@ -282,6 +289,11 @@ public:
     virtual void onSample(double /*now*/) {}
     virtual void onRunEnd(double now, Results& results) = 0;
     virtual void onReset() {}
+    /// Asked once before a run: the files it will write, so that `run` checks them all (folders, existing
+    /// files, two outputs on one path) before anything runs; the answer fixes what the run writes.
+    /// `continuing`: the output comes with a state that has run before, so the files of that run are there
+    /// to be appended to or left alone (written under a per-run name).
+    virtual std::vector<OutputFile> plannedFiles(bool /*continuing*/) { return {}; }
 };
 
 }  // namespace ricochet

@@ -17,8 +17,8 @@
 /// Bumped whenever a public header changes in a way that breaks compiled plugins (a class layout, a virtual
 /// function, a signature, or what an element's text holds). Plugins built against another number are refused,
 /// not run. 6: a long element text read while a state loads is a mark in the tree (row_text.hpp). 7: Output::prefetch
-/// (the Prefetches hook) and Neighbourhood::prefetchSomeCandidates.
-#define RICOCHET_PLUGIN_ABI_VERSION 7
+/// (the Prefetches hook) and Neighbourhood::prefetchSomeCandidates. 8: Output::plannedFiles.
+#define RICOCHET_PLUGIN_ABI_VERSION 8
 
 namespace ricochet {
 

@@ -21,6 +21,13 @@ void writeAtomically(const std::vector<std::pair<std::string, std::string>>& fil
 /// Fails (InputError naming the file) if `path` cannot be an output: its folder is missing or not writable,
 /// or it is a directory. Commands call it before the work, so a long run never ends unable to save.
 void checkWritable(const std::string& path);
+/// Removes the temporaries of writes in progress in this process. Async-signal-safe: for a handler that ends
+/// the process at once (a second SIGINT), so that no "<target>.tmp.<pid>" is left behind.
+void removeTemporariesNow() noexcept;
+/// Removes "<name>.tmp.<pid>" files, for every name in the folder of `targetPrefix` that starts with its file
+/// name, whose writing process is no longer alive (kill(pid, 0) gives ESRCH): what a SIGKILL during a write
+/// leaves. A temporary of a live process is never touched. Returns the paths removed.
+std::vector<std::string> removeStaleTemporaries(const std::string& targetPrefix);
 
 ptree parseXml(std::string text, const std::string& path);
 std::string formatXml(const ptree& tree);
