@@ -381,6 +381,12 @@ private:
     TemporarySlot* slot_ = nullptr;
 };
 
+/// A failure that the name given is the cause of (a missing folder, no permission), not the disk.
+bool isPathError(int error) {
+    return error == ENOENT || error == ENOTDIR || error == EACCES || error == EPERM || error == EROFS || error == EISDIR ||
+           error == ENAMETOOLONG;
+}
+
 std::string temporaryName(const std::string& path) { return path + ".tmp." + std::to_string(::getpid()); }
 
 void writeProducedAtomically(const std::vector<std::pair<std::string, Producer>>& files) {
@@ -415,6 +421,8 @@ void writeProducedAtomically(const std::vector<std::pair<std::string, Producer>>
             temporaries[k].clear();
             abandon(k);
             std::string others = files.size() > 1 ? "; no output of this command was replaced" : "";
+            if (isPathError(error))
+                throw InputError(path + ": cannot write (" + std::strerror(error) + "); the previous file is untouched" + others);
             throw WriteError(path + ": write failed (" + std::strerror(error) + "); the previous file is untouched" + others);
         }
     }

@@ -2,14 +2,18 @@
 // Histograms shared by the distribution outputs (VelocityDistribution, CollisionAngles, EnergyLoss,
 // CollisionTimes): uniform bins, an exact bin-averaged reference from its cumulative distribution, a chi^2
 // against it, results tables and CSV files. Header-only, O(1) per value.
+#include "ricochet/errors.hpp"
 #include "ricochet/results.hpp"
-#include "ricochet/state_file.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <functional>
 #include <string>
 #include <vector>
@@ -229,6 +233,26 @@ inline std::string csvText(const Table& t, const std::string& section, const std
     return text;
 }
 
+/// Writes `text` to `path` as the engine writes its files: to <path>.tmp.<pid>, flushed, then renamed over
+/// the target, so a kill or a full disk leaves the old file or the new one, never a torn one. A device is
+/// written in place. Throws WriteError naming the file.
+inline void writeCsvFile(const std::string& path, const std::string& text) {
+    struct stat st;
+    const bool inPlace = ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode);
+    const std::string target = inPlace ? path : path + ".tmp." + std::to_string(::getpid());
+    std::FILE* f = std::fopen(target.c_str(), "wb");
+    int error = f ? 0 : errno;
+    if (f) {
+        if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0) error = errno ? errno : EIO;
+        if (std::fclose(f) != 0 && !error) error = errno ? errno : EIO;
+    }
+    if (!error && !inPlace && std::rename(target.c_str(), path.c_str()) != 0) error = errno;
+    if (error) {
+        if (!inPlace) std::remove(target.c_str());
+        throw WriteError(path + ": write failed (" + std::strerror(error) + ")");
+    }
+}
+
 /// Writes the table into the results (section = plugin type) and, unless disabled, as a CSV file (see
 /// CsvFiles) with a '#' header naming the state point. chi^2 per degree of freedom goes into the results as
 /// <name>_chi2_per_dof (with <name>_dof). A CSV that cannot be written is a WriteError (the run fails).
@@ -239,7 +263,7 @@ inline void emit(Results& results, const std::string& section, const Table& t, c
         results.scalar(section, t.name + "_chi2_per_dof", t.chi2 / t.dof);
         results.scalar(section, t.name + "_dof", t.dof);
     }
-    if (csv.enabled()) writeAtomically(csv.path(section, t.name), csvText(t, section, header));
+    if (csv.enabled()) writeCsvFile(csv.path(section, t.name), csvText(t, section, header));
 }
 
 /// Coefficient of restitution as the interaction saved it (NaN if it has none).
