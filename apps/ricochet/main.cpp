@@ -24,7 +24,8 @@ const char* kUsageText =
     "  sweep     a grid of state points x independent runs, on local workers or MPI ranks; status; table\n"
     "\n"
     "'ricochet <command> --help' describes each command.\n"
-    "exit status: 0 success, 1 run failed, 2 bad command line, 3 bad input file, 130/143 interrupted by SIGINT/SIGTERM\n";
+    "exit status: 0 success, 1 run failed or a write failed, 2 bad command line, 3 bad input file, 4 stopped by a\n"
+    "plugin, 5 a second signal (stopped at once), 130/143 interrupted by SIGINT/SIGTERM\n";
 
 }  // namespace
 

@@ -12,7 +12,8 @@ density="${DENSITY:-0.5}" alpha="${ALPHA:-1}" shear="${SHEAR:-0}" collisions="${
 mkdir -p "$out"
 "$ricochet" init --cells 7,7,7 --density "$density" --alpha "$alpha" --shear-rate "$shear" --seed 1 -o "$out/start.xml.gz"
 "$ricochet" run "$out/start.xml.gz" --collisions 300000 -o "$out/equilibrated.xml.gz" --quiet
-"$ricochet" run "$out/equilibrated.xml.gz" --collisions "$collisions" -o "$out/end.xml.gz" \
+# --force: a second invocation replaces the CSV files and the trajectory of the first.
+"$ricochet" run "$out/equilibrated.xml.gz" --collisions "$collisions" -o "$out/end.xml.gz" --force \
     --add-output "VelocityDistribution:interval=1,csv_prefix=$out/" \
     --add-output "CollisionAngles:csv_prefix=$out/" \
     --add-output "EnergyLoss:csv_prefix=$out/" \

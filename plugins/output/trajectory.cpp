@@ -1,6 +1,7 @@
 // Output "Trajectory": snapshots of all particles every `interval`, each streamed (virtually: positionAt,
 // nothing is moved) to the snapshot time and wrapped into the box, as extended XYZ, gzip-compressed
-// (.xyz.gz; OVITO and ASE read gzip directly) or plain (.xyz).
+// (.xyz.gz; OVITO and ASE read gzip directly) or plain (.xyz). The first run of a state writes the file anew;
+// a continued run (the output came with a state that has run) appends, so a chain of runs is one trajectory.
 //
 // Header line of each frame:
 //   Lattice="a b c" Properties=species:S:1:pos:R:3:radius:R:1:peculiar_velocity:R:3 pbc="T T T"
