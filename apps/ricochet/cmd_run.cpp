@@ -177,11 +177,10 @@ std::vector<NamedOutput> plannedOutputFiles(System& system, std::size_t loadedOu
 }
 
 /// A SIGKILL during a save leaves <target>.tmp.<pid>: those of this run's targets whose writer is gone are
-/// removed before it starts.
-void removeStaleTemporaries(const std::vector<NamedOutput>& outputs, const std::string& snapshotPrefix, bool quiet) {
+/// removed before it starts. `snapshotPrefix` covers every snapshot name.
+void removeStaleTemporaries(const std::vector<std::string>& targets, const std::string& snapshotPrefix, bool quiet) {
     std::vector<std::string> prefixes{snapshotPrefix};
-    for (const auto& o : outputs)
-        if (!o.path.empty()) prefixes.push_back(o.path + ".tmp.");
+    for (const auto& target : targets) prefixes.push_back(target + ".tmp.");
     for (const auto& prefix : prefixes)
         for (const auto& removed : ricochet::removeStaleTemporaries(prefix))
             if (!quiet) std::fprintf(stderr, "ricochet run: removed %s, left by a process that is gone\n", removed.c_str());
@@ -326,8 +325,9 @@ int run(const std::vector<std::string>& args) {
     // Every output must be writable before the run starts, not found unwritable at its end.
     for (const auto& o : outputs) checkWritable(o.path);
     const std::string snapshotStem = stem(output.empty() ? input : output);
-    removeStaleTemporaries(outputs, snapshotStem + ".snapshot-", vm.count("quiet") > 0);
-    if (output.empty()) removeStaleTemporaries({{stem(input) + ".interrupted.xml.gz", ""}}, "", true);
+    std::vector<std::string> targets{stem(input) + ".interrupted.xml.gz"};
+    for (const auto& o : outputs) targets.push_back(o.path);
+    removeStaleTemporaries(targets, snapshotStem + ".snapshot-", vm.count("quiet") > 0);
 
     Scheduler scheduler = startScheduler(*system, input);
     std::signal(SIGINT, onSignal);

@@ -14,6 +14,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -366,6 +367,7 @@ public:
         for (auto& slot : gTemporaries)
             if (!slot.armed) {
                 std::memcpy(slot.path, path.c_str(), path.size() + 1);
+                std::atomic_signal_fence(std::memory_order_seq_cst);  // the name is complete before it is armed
                 slot.armed = 1;
                 slot_ = &slot;
                 return;
