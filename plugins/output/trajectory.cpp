@@ -20,9 +20,12 @@
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <unistd.h>
 #include <zlib.h>
 
 namespace ricochet {
@@ -58,9 +61,16 @@ public:
     unsigned hooks() const override { return Samples; }
     double sampleInterval() const override { return interval_; }
 
-    /// A continued run appends its frames to those of the runs before; a first run writes the file anew.
+    /// A continued run appends its frames to those of the runs before; a first run writes the file anew. A
+    /// file that already holds frames later than the state (the same continuation run before, or one from a
+    /// snapshot) is not appended to: the run replaces those frames, which needs --force.
     std::vector<OutputFile> plannedFiles(bool continuing) override {
         appendThisRun_ = append_ || continuing;
+        keepBytes_ = -1;
+        if (continuing && !append_) {
+            keepBytes_ = firstFrameAfter(file_, sys_.simTime());
+            if (keepBytes_ >= 0) return {{file_, false}};
+        }
         return {{file_, appendThisRun_}};
     }
 
@@ -68,6 +78,8 @@ public:
         close();
         frames_ = 0;
         failed_ = false;
+        if (keepBytes_ >= 0) keepOnly(keepBytes_);
+        keepBytes_ = -1;
         open(appendThisRun_);
     }
 
@@ -128,8 +140,7 @@ public:
 
 private:
     void open(bool append) {
-        const bool gz = file_.size() > 3 && file_.compare(file_.size() - 3, 3, ".gz") == 0;
-        const std::string mode = std::string(append ? "a" : "w") + (gz ? "b6" : "bT");  // T: no compression
+        const std::string mode = std::string(append ? "a" : "w") + (compressed(file_) ? "b6" : "bT");  // T: no compression
         out_ = gzopen(file_.c_str(), mode.c_str());
         if (!out_) throw WriteError("Trajectory: cannot open " + file_ + " for writing (" + std::strerror(errno) + ")");
     }
@@ -142,6 +153,54 @@ private:
             failed_ = true;
             throw WriteError("Trajectory: " + file_ + ": write failed (" +
                              (status == Z_ERRNO ? std::strerror(errno) : "zlib error " + std::to_string(status)) + ")");
+        }
+    }
+    static bool compressed(const std::string& file) {
+        return file.size() > 3 && file.compare(file.size() - 3, 3, ".gz") == 0;
+    }
+    /// Where (in the uncompressed text) the first frame later than `time` starts, or -1 if the file has none
+    /// or cannot be read. Reads the file through once.
+    static long long firstFrameAfter(const std::string& file, double time) {
+        gzFile in = gzopen(file.c_str(), "rb");
+        if (!in) return -1;
+        char line[4096];
+        long long read = 0, thisLine = 0, previousLine = 0, found = -1;
+        bool atLineStart = true;
+        while (gzgets(in, line, sizeof line)) {
+            const std::size_t n = std::strlen(line);
+            if (atLineStart) {
+                previousLine = thisLine;  // a frame starts with its count line, just before the header
+                thisLine = read;
+                const char* t = std::strncmp(line, "Lattice=", 8) == 0 ? std::strstr(line, " Time=") : nullptr;
+                if (t && std::strtod(t + 6, nullptr) > time) {
+                    found = previousLine;
+                    break;
+                }
+            }
+            read += (long long)n;
+            atLineStart = n > 0 && line[n - 1] == '\n';
+        }
+        gzclose(in);
+        return found;
+    }
+    /// Cuts the file to its first `bytes` (uncompressed), through a temporary renamed over it.
+    void keepOnly(long long bytes) {
+        const std::string temporary = file_ + ".tmp." + std::to_string(::getpid());
+        gzFile in = gzopen(file_.c_str(), "rb");
+        gzFile out = gzopen(temporary.c_str(), compressed(file_) ? "wb6" : "wbT");
+        bool ok = in && out;
+        char buffer[1 << 16];
+        for (long long left = bytes; ok && left > 0;) {
+            const int n = gzread(in, buffer, unsigned(std::min<long long>(left, sizeof buffer)));
+            ok = n > 0 && gzwrite(out, buffer, unsigned(n)) == n;
+            left -= n;
+        }
+        if (in) gzclose(in);
+        if (out && gzclose(out) != Z_OK) ok = false;
+        if (!ok || std::rename(temporary.c_str(), file_.c_str()) != 0) {
+            std::remove(temporary.c_str());
+            throw WriteError("Trajectory: " + file_ + ": cannot drop the frames after the state's time (" +
+                             std::strerror(errno) + ")");
         }
     }
     /// After a failed write the file is given up for the rest of the run: the failure is reported once.
@@ -159,6 +218,7 @@ private:
     std::string cell_;
     bool appendThisRun_ = append_;
     bool failed_ = false;
+    long long keepBytes_ = -1;  ///< >= 0: the run first cuts the file to this many bytes (uncompressed)
     gzFile out_ = nullptr;
     std::size_t frames_ = 0;
 };

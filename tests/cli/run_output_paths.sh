@@ -70,11 +70,32 @@ n_b=$(frames traj.xyz)
 cmp -s first.csv csv_VelocityDistribution_vx.csv || fail "a continuation replaced the first run's CSV"
 [ -s csv_VelocityDistribution_vx.from-2000.csv ] || fail "the continuation's CSV file is missing: $(ls csv_*)"
 grep -q "^x,p,p_err,reference,count,expected$" csv_VelocityDistribution_vx.from-2000.csv || fail "per-run CSV: no header"
-# The same continuation again would replace its own CSV files: refused, nothing appended.
-expect 2 "a continuation run twice" "csv_VelocityDistribution_vx.from-2000.csv" "--force" -- "$R" run a.xml.gz -n 2000 -o b2.xml.gz -q
-[ "$(frames traj.xyz)" -eq "$n_b" ] || fail "a refused continuation wrote frames"
+cp traj.xyz continued.xyz
+# The same continuation again would replace its own CSV files and the frames after a.xml.gz's time: refused,
+# nothing written; with --force those frames are replaced (not doubled) and the first run's files stay.
+expect 2 "a continuation run twice" "traj.xyz" "--force" -- "$R" run a.xml.gz -n 2000 -o b2.xml.gz -q
+cmp -s traj.xyz continued.xyz || fail "a refused continuation changed the trajectory"
+"$R" edit a.xml.gz --remove-plugin Trajectory -o a_csv.xml.gz >/dev/null
+expect 2 "a continuation run twice, CSV" "csv_VelocityDistribution_vx.from-2000.csv" "--force" -- \
+    "$R" run a_csv.xml.gz -n 2000 -o b2.xml.gz -q
 "$R" run a.xml.gz -n 2000 -o b2.xml.gz --force -q
+cmp -s traj.xyz continued.xyz || fail "a continuation run again with --force did not give the same trajectory"
 cmp -s first.csv csv_VelocityDistribution_vx.csv || fail "--force on a continuation replaced the first run's CSV"
+# The same in gzip, from a snapshot: the frames after the snapshot are replaced, the file is one trajectory.
+"$R" run start.xml.gz -n 600 -o z.xml.gz -q --snapshot-every-collisions 300 --add-output Trajectory:file=z.xyz.gz,interval=0.05
+zcat z.xyz.gz >whole.txt
+expect 2 "a continuation from a snapshot" "z.xyz.gz" "--force" -- "$R" run z.snapshot-000000000300.xml.gz -n 300 -o z2.xml.gz -q
+"$R" run z.snapshot-000000000300.xml.gz -n 300 -o z2.xml.gz -q --force
+# Sampling starts afresh with each run, so the later frames fall at other times; the earlier ones stay, and
+# time only goes forward through the file.
+zcat z.xyz.gz >after.txt
+t_snap=$("$R" info z.snapshot-000000000300.xml.gz | awk '$1 == "time" { print $2 }')
+kept=$(awk -v t="$t_snap" '/^Lattice=/ { split($0, a, "Time="); split(a[2], b, " "); if (b[1] + 0 <= t + 0) n++ } END { print n + 0 }' whole.txt)
+[ "$kept" -gt 0 ] || fail "no frame before the snapshot's time $t_snap"
+lines=$((kept * ($(head -1 whole.txt) + 2)))
+cmp -s <(head -n $lines whole.txt) <(head -n $lines after.txt) || fail "the frames before the snapshot changed"
+grep -o 'Time=[^ ]*' after.txt | cut -d= -f2 | awk 'NR > 1 && $1 <= last { exit 1 } { last = $1 }' ||
+    fail "the trajectory continued from a snapshot goes back in time"
 # A continuation whose Trajectory was added now starts its own file.
 "$R" run b.xml.gz -n 200 -o c.xml.gz -q --add-output Trajectory:name=T2,file=new.xyz,interval=0.05
 [ "$(frames new.xyz)" -gt 0 ] || fail "a trajectory added to a continuation wrote nothing"
