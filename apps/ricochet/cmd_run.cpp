@@ -62,7 +62,7 @@ public:
             written_.erase(written_.begin());
         }
     }
-    /// What every snapshot's name starts with (for the stale-temporary cleanup).
+    /// What every snapshot's name starts with.
     std::string prefix() const { return stem_ + ".snapshot-"; }
 
 private:
@@ -99,9 +99,11 @@ std::optional<std::string> refuseStalledRun(const po::variables_map& vm, double 
         const double every = vm["snapshot-every-time"].as<double>();
         if (!(every > 0) || !std::isfinite(every))
             return "--snapshot-every-time " + formatDouble(every) + ": must be a positive finite time";
-        // The clock's resolution grows with the time: the interval must still move it at the run's end.
+        // The clock's resolution grows with the time: the interval must still move it at the run's end. A new
+        // state's clock at 0 resolves anything, so the unit of time stands in for where the run will be soon:
+        // an interval below its resolution (2.2e-16) would need ~10^16 snapshots per unit of time.
         const double end = vm.count("time") ? vm["time"].as<double>() : now;
-        for (const double t : {now, end})
+        for (const double t : {now, end, 1.0})
             if (!(t + every > t))
                 return "--snapshot-every-time " + formatDouble(every) + ": too small to advance the clock at t = " +
                        formatDouble(t) + " (its resolution there is " +
@@ -135,7 +137,8 @@ bool isDevice(const std::string& path) {
 std::string canonical(const std::string& path) {
     std::error_code error;
     const fs::path resolved = fs::weakly_canonical(fs::absolute(path, error), error);
-    return error ? path : resolved.lexically_normal().string();  // "sub/../x" of a missing x stays unresolved
+    // weakly_canonical leaves "sub/../x" as it is when x does not exist.
+    return error ? path : resolved.lexically_normal().string();
 }
 
 /// Why the run's outputs cannot be written as asked, or nothing: an empty name; two outputs on one file;

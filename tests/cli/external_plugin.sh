@@ -118,7 +118,7 @@ expect 0 "continuing a state that names a loaded library" -- "$R" run end.xml --
 says "loading plugin library $LIB" "automatic loading"
 expect 0 "info on such a state" -- "$R" info end.xml
 grep -q "PairSeparation (bins=40.* from $LIB" out.txt || fail "info does not show the plugin and its library: $(cat out.txt)"
-expect 0 "the built program (not the installed one) loads it too" -- "$built_ricochet" run end.xml --collisions 100 -q
+expect 0 "the built program (not the installed one) loads it too" -- "$built_ricochet" run end.xml --collisions 100 -q --force  # end.xml was continued above: its trajectory has later frames
 # ... and says which library is needed when it is gone, or when automatic loading is off.
 sed "s|library=\"$LIB\"|library=\"/nowhere/libpair_separation.so\"|" end.xml >moved.xml
 expect 3 "a state whose plugin library is gone" -- "$R" run moved.xml --collisions 10 -q

@@ -30,6 +30,8 @@ dead_pid() { sh -c 'exit 0' & local pid=$!; wait $pid; echo $pid; }
 # --- Options that cannot advance or end the run. -------------------------------------------------------------
 expect 2 "--snapshot-every-time 1e-300" "--snapshot-every-time 1e-300" "advance the clock" -- \
     "$R" run run.xml.gz -n 100 --snapshot-every-time 1e-300 -o x.xml.gz -q
+expect 2 "--snapshot-every-time 1e-300 on a new state (t = 0)" "--snapshot-every-time 1e-300" "t = 1" -- \
+    "$R" run start.xml.gz -n 100 --snapshot-every-time 1e-300 -o x.xml.gz -q
 expect 2 "--snapshot-every-time below the resolution at --time" "--snapshot-every-time 1e-12" "t = 1000000" -- \
     "$R" run run.xml.gz --time 1e6 --snapshot-every-time 1e-12 -o x.xml.gz -q
 for value in inf nan -inf; do
