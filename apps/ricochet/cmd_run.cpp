@@ -4,6 +4,7 @@
 #include "options.hpp"
 
 #include "ricochet/errors.hpp"
+#include "ricochet/output_sections.hpp"
 #include "ricochet/results.hpp"
 #include "ricochet/scheduler.hpp"
 #include "ricochet/state_file.hpp"
@@ -174,7 +175,7 @@ std::vector<NamedOutput> plannedOutputFiles(System& system, std::size_t loadedOu
     for (std::size_t k = 0; k < system.outputs.size(); ++k) {
         Output& output = *system.outputs[k];
         for (const auto& file : output.plannedFiles(ranBefore && k < loadedOutputs))
-            files.push_back({file.path, output.type() + " file", file.append});
+            files.push_back({file.path, sectionName(output) + " file", file.append});
     }
     return files;
 }

@@ -24,6 +24,7 @@ public:
     double sampleInterval() const override { return inner_->sampleInterval(); }
     void onSample(double now) override { inner_->onSample(now); }
     void onReset() override { inner_->onReset(); }
+    std::vector<OutputFile> plannedFiles(bool continuing) override { return inner_->plannedFiles(continuing); }
     void onRunEnd(double now, Results& results) override {
         Results own;
         inner_->onRunEnd(now, own);

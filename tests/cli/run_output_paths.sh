@@ -96,9 +96,15 @@ lines=$((kept * ($(head -1 whole.txt) + 2)))
 cmp -s <(head -n $lines whole.txt) <(head -n $lines after.txt) || fail "the frames before the snapshot changed"
 grep -o 'Time=[^ ]*' after.txt | cut -d= -f2 | awk 'NR > 1 && $1 <= last { exit 1 } { last = $1 }' ||
     fail "the trajectory continued from a snapshot goes back in time"
-# A continuation whose Trajectory was added now starts its own file.
+# A continuation whose Trajectory was added now starts its own file; a named output (a second Trajectory)
+# declares its files too: refused on an existing file, continued like the first one.
 "$R" run b.xml.gz -n 200 -o c.xml.gz -q --add-output Trajectory:name=T2,file=new.xyz,interval=0.05
-[ "$(frames new.xyz)" -gt 0 ] || fail "a trajectory added to a continuation wrote nothing"
+n_new=$(frames new.xyz)
+[ "$n_new" -gt 0 ] || fail "a trajectory added to a continuation wrote nothing"
+expect 2 "a named Trajectory on an existing file" "T3 file keep.xyz" "--force" -- \
+    "$R" run c.xml.gz -n 200 -o c2.xml.gz -q --add-output Trajectory:name=T3,file=keep.xyz
+"$R" run c.xml.gz -n 200 -o c3.xml.gz -q
+[ "$(frames new.xyz)" -gt "$n_new" ] || fail "a named Trajectory was not continued: $(frames new.xyz) frames"
 # Snapshots' partial results close the trajectory: the frames after them still arrive.
 "$R" run start.xml.gz -n 400 -o s.xml.gz -q --snapshot-every-collisions 100 --add-output Trajectory:file=snap.xyz,interval=0.05
 n_snap=$(frames snap.xyz)
