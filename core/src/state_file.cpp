@@ -19,14 +19,14 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <functional>
-#include <sstream>
-#include <csignal>
-#include <dirent.h>
 #include <memory>
+#include <sstream>
+#include <dirent.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/types.h>
