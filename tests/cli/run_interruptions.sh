@@ -21,6 +21,18 @@ expect() {
     [ "$(wc -l <err.txt)" -eq 1 ] || { cat err.txt >&2; fail "$what: not a one-line error"; }
     for w in "${words[@]}"; do grep -qF -- "$w" err.txt || { cat err.txt >&2; fail "$what: the message does not name '$w'"; }; done
 }
+# wait_for_handler PID: until the process has its SIGINT handler (0x2 in SigCgt), so that a loaded machine
+# does not deliver the signal before `run` has set it up.
+wait_for_handler() {
+    local k
+    for k in $(seq 600); do
+        local caught
+        caught=$(awk '/^SigCgt:/ { print $2 }' "/proc/$1/status" 2>/dev/null || true)
+        [ -n "$caught" ] && [ $((0x$caught & 2)) -ne 0 ] && return 0
+        sleep 0.05
+    done
+    fail "run $1 never installed its signal handler"
+}
 # A process id that is certainly not running: a child that has exited and been waited for.
 dead_pid() { sh -c 'exit 0' & local pid=$!; wait $pid; echo $pid; }
 
@@ -70,7 +82,8 @@ second=0
 for delay in 0.002 0.005 0.02; do
     rm -f bigout.*
     "$R" run big.xml.gz -n 1000000000 -o bigout.xml.gz -q 2>err.txt & pid=$!
-    sleep 2
+    wait_for_handler $pid
+    sleep 0.5
     kill -INT $pid
     sleep $delay
     kill -INT $pid 2>/dev/null || true
@@ -88,7 +101,8 @@ done
 # --- Stale temporaries: a SIGKILL during a save. -------------------------------------------------------------
 rm -f bigout.*
 "$R" run big.xml.gz -n 1000000000 -o bigout.xml.gz -q 2>/dev/null & pid=$!
-sleep 2
+wait_for_handler $pid
+sleep 0.5
 kill -INT $pid
 sleep 0.003
 kill -KILL $pid 2>/dev/null || true
