@@ -24,7 +24,8 @@ const char* kUsageText =
     "  sweep     a grid of state points x independent runs, on local workers or MPI ranks; status; table\n"
     "\n"
     "'ricochet <command> --help' describes each command.\n"
-    "exit status: 0 success, 1 run failed, 2 bad command line, 3 bad input file, 130/143 interrupted by SIGINT/SIGTERM\n";
+    "exit status: 0 success, 1 run failed or a write failed, 2 bad command line, 3 bad input file, 4 stopped by a\n"
+    "plugin, 5 a second signal (stopped at once), 130/143 interrupted by SIGINT/SIGTERM\n";
 
 }  // namespace
 
@@ -52,6 +53,9 @@ int main(int argc, char** argv) {
     } catch (const ricochet::InputError& e) {
         std::fprintf(stderr, "ricochet %s: error: %s\n", command.c_str(), e.what());
         return kBadInput;
+    } catch (const ricochet::WriteError& e) {  // before RunError, which it is: not "run failed" for init or edit
+        std::fprintf(stderr, "ricochet %s: error: %s\n", command.c_str(), e.what());
+        return kRunFailed;
     } catch (const ricochet::RunError& e) {
         std::fprintf(stderr, "ricochet %s: run failed: %s\n", command.c_str(), e.what());
         return kRunFailed;

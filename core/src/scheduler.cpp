@@ -384,7 +384,16 @@ void Scheduler::report(Results& results) const {
                                                                  sys_.interaction.get(), sys_.neighbourhood.get()})
         if (p) p->report(results);
     for (const auto& e : sys_.systemEvents) e->report(results);
-    for (const auto& o : sys_.outputs) o->onRunEnd(sys_.now, results);
+    // An output that cannot write its files fails the run, but the others still report.
+    std::string failed;
+    for (const auto& o : sys_.outputs) {
+        try {
+            o->onRunEnd(sys_.now, results);
+        } catch (const WriteError& e) {
+            failed += (failed.empty() ? "" : "; ") + std::string(e.what());
+        }
+    }
+    if (!failed.empty()) throw WriteError(failed);
 }
 
 }  // namespace ricochet
