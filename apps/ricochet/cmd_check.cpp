@@ -8,6 +8,7 @@
 #include "ricochet/state_file.hpp"
 #include "ricochet/text_util.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 namespace ricochet::cli {
@@ -23,6 +24,11 @@ int check(const std::vector<std::string>& args) {
     positional.add("input", -1);
     po::variables_map vm;
     if (auto status = parseOptions("check", "STATE...", options, positional, args, vm)) return *status;
+    const double tolerance = vm["overlap-tolerance"].as<double>();
+    if (!(std::isfinite(tolerance) && tolerance >= 0)) {  // nan would pass every pair: no check at all
+        std::fprintf(stderr, "ricochet check: --overlap-tolerance %s: must be a finite number >= 0\n", formatDouble(tolerance).c_str());
+        return kUsage;
+    }
     int status = kOk;
     for (const auto& path : vm["input"].as<std::vector<std::string>>()) {
         std::unique_ptr<System> system;
@@ -33,7 +39,7 @@ int check(const std::vector<std::string>& args) {
             status = kBadInput;
             continue;
         }
-        auto problems = checkState(*system, vm["overlap-tolerance"].as<double>());
+        auto problems = checkState(*system, tolerance);
         if (problems.empty()) {
             // Can a run start from it? (The neighbourhood's grid, saved cells and events are checked here.)
             try {

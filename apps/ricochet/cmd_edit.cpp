@@ -190,11 +190,20 @@ void scaleDensity(System& sys, double density) {
 
 }  // namespace
 
+/// Drops the saved events and the neighbourhood rows that go with them.
+void forgetSavedEvents(ptree& tree) {
+    auto root = tree.get_child_optional("Ricochet");
+    if (!root) return;  // (the load names what is missing)
+    root->erase("Events");
+    if (auto neighbourhood = root->get_child_optional("Neighbourhood"))
+        for (const char* saved : {"Cells", "Centres"}) neighbourhood->erase(saved);
+}
+
 /// Whether --reset-statistics is the only edit asked for.
 bool onlyResetsStatistics(const po::variables_map& vm) {
     if (!vm.count("reset-statistics")) return false;
     for (const char* edit : {"set", "add-plugin", "remove-plugin", "rescale-temperature", "zero-momentum", "density", "seed",
-                             "reset-time"})
+                             "reset-time", "forget-events"})
         if (vm.count(edit)) return false;
     return true;
 }
@@ -217,7 +226,9 @@ int edit(const std::vector<std::string>& args) {
         ("seed", po::value<std::uint64_t>(), "reseed the random generator")
         ("reset-statistics", "start every output's averages afresh; statistics are per run and no output keeps "
                              "averages in the state, so alone it writes the state exactly as it was, pending events included")
-        ("reset-time", "set the simulated time to 0 (and the collision count)");
+        ("reset-time", "set the simulated time to 0 (and the collision count)")
+        ("forget-events", "drop the saved events and the neighbourhood's rows (<Cells>, <Centres>) before the state is "
+                          "read, so that one whose saved rows are refused loads again; the next run predicts afresh");
     po::positional_options_description positional;
     positional.add("input", 1);
     po::variables_map vm;
@@ -230,6 +241,7 @@ int edit(const std::vector<std::string>& args) {
     checkWritable(output);  // before any work: a missing folder is named at once
     LoadedTree loaded = loadTree(input);  // the rows stay in the file until they are read
     ptree& tree = loaded.tree;
+    if (vm.count("forget-events")) forgetSavedEvents(tree);
     const auto before = stateFromTree(tree, input);
     if (onlyResetsStatistics(vm)) {
         saveState(*before, output);
@@ -246,9 +258,7 @@ int edit(const std::vector<std::string>& args) {
         std::fprintf(stderr, "ricochet edit: %s\n", e.what());
         return kUsage;
     }
-    // Any edit invalidates predicted events: drop them (and the cells that go with them).
-    root.erase("Events");
-    for (const char* saved : {"Cells", "Centres"}) root.get_child("Neighbourhood").erase(saved);
+    forgetSavedEvents(tree);  // any edit invalidates predicted events (and the cells that go with them)
     std::unique_ptr<System> sys;
     try {
         sys = stateFromTree(tree, input + " (edited)");

@@ -43,7 +43,11 @@ void addPluginSpec(System& system, const std::string& kind, const std::string& s
     ptree element;
     element.put("<xmlattr>.type", type);
     for (const auto& [name, value] : attributes) element.put("<xmlattr>." + name, value);
-    addPluginFromTree(system, kind, element, "'" + spec + "': ");
+    try {
+        addPluginFromTree(system, kind, element, "'" + spec + "': ");
+    } catch (const InputError& e) {  // the spec came from the command line
+        throw UsageError(e.what());
+    }
 }
 
 void thermalise(System& sys, double temperature) {

@@ -48,11 +48,22 @@ inline std::optional<int> parseOptions(const std::string& command, const std::st
             return 0;
         }
         po::notify(vm);
+    } catch (const po::required_option& e) {
+        // The positional input is a hidden option: its name means nothing to the user.
+        std::string what = e.what();
+        if (e.get_option_name() == "--input") {
+            std::string file = synopsis.substr(0, synopsis.find_first_of(" |\n"));
+            while (!file.empty() && file.back() == '.') file.pop_back();
+            what = "give a " + file + " file (ricochet " + command + " " + synopsis.substr(0, synopsis.find('\n')) + ")";
+        }
+        std::fprintf(stderr, "ricochet %s: %s (try 'ricochet %s --help')\n", command.c_str(), what.c_str(), command.c_str());
+        return 2;
     } catch (const po::error& e) {
         std::fprintf(stderr, "ricochet %s: %s (try 'ricochet %s --help')\n", command.c_str(), e.what(), command.c_str());
         return 2;
     }
     if (namesPlugins) loadPluginLibraries(vm);
+    if (command == "info" || command == "check") refuseRecordedLibraries(command);  // they only read a state
     return std::nullopt;
 }
 

@@ -64,7 +64,7 @@ Config::Config(const ptree& element, const PluginSchema& schema, std::string whe
             if (isState) continue;
             std::vector<std::string> known;
             for (const auto& p : schema.params()) known.push_back(p.name);
-            std::string message = where_ + ": unknown parameter '" + name + "' for " + schema.type();
+            std::string message = where_ + ": unknown parameter " + echoed(name) + " for " + schema.type();
             if (!known.empty()) message += " (known: " + join(known, ", ") + "; did you mean '" + nearest(name, known) + "'?)";
             throw InputError(message);
         }
@@ -97,7 +97,7 @@ double Config::real(const std::string& name) const {
     std::string text = raw(name);
     double x = parseDouble(text, where_ + ": " + name);
     if (x < s.min || x > s.max)
-        fail(name, "value " + text + " is outside [" + formatDouble(s.min) + ", " + formatDouble(s.max) + "]");
+        fail(name, "value " + (text.size() <= 80 ? text : echoed(text)) + " is outside [" + formatDouble(s.min) + ", " + formatDouble(s.max) + "]");
     return x;
 }
 
@@ -106,7 +106,7 @@ long long Config::integer(const std::string& name) const {
     std::string text = raw(name);
     long long x = parseInteger(text, where_ + ": " + name);
     if (double(x) < s.min || double(x) > s.max)
-        fail(name, "value " + text + " is outside [" + formatDouble(s.min) + ", " + formatDouble(s.max) + "]");
+        fail(name, "value " + (text.size() <= 80 ? text : echoed(text)) + " is outside [" + formatDouble(s.min) + ", " + formatDouble(s.max) + "]");
     return x;
 }
 
@@ -114,7 +114,7 @@ bool Config::boolean(const std::string& name) const {
     std::string text = raw(name);
     if (text == "true" || text == "1") return true;
     if (text == "false" || text == "0") return false;
-    fail(name, "'" + text + "' is not true or false");
+    fail(name, echoed(text) + " is not true or false");
 }
 
 std::string Config::text(const std::string& name) const { return raw(name); }

@@ -27,6 +27,7 @@ std::vector<LoadedLibrary>& libraries() {
 }
 
 bool gAutoLoad = true;
+std::string gReadOnlyCommand;  ///< a command that loads no library a state names (refuseRecordedLibraries)
 
 std::string resolvedPath(const std::string& path) {
     std::error_code error;
@@ -93,11 +94,19 @@ const std::vector<LoadedLibrary>& loadedPluginLibraries() { return libraries(); 
 
 void setAutoLoadRecordedLibraries(bool enabled) { gAutoLoad = enabled; }
 
+void refuseRecordedLibraries(const std::string& command) {
+    gAutoLoad = false;
+    gReadOnlyCommand = command;
+}
+
 void provideRecordedPlugin(const std::string& type, const ptree& element, const std::string& where) {
     const auto library = element.get_optional<std::string>("<xmlattr>.library");
     if (!library) return;
     const std::string missing = where + ": " + type + " comes from the plugin library " + *library;
     std::error_code error;
+    if (!gReadOnlyCommand.empty())
+        throw InputError(missing + ", which is not loaded: 'ricochet " + gReadOnlyCommand + "' runs no code a state names; "
+                         "add --load-plugin " + *library + " to read that plugin too");
     if (!gAutoLoad)
         throw InputError(missing + ", which is not loaded (automatic loading is off): add --load-plugin " + *library);
     if (!std::filesystem::exists(*library, error))

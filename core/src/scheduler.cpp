@@ -2,6 +2,7 @@
 
 #include "ricochet/errors.hpp"
 #include "ricochet/results.hpp"
+#include "ricochet/text_util.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -112,10 +113,66 @@ void Scheduler::predictEach(const std::vector<std::uint32_t>& ids) {
     }
 }
 
+namespace {
+
+const char* kForgetEvents =
+    "; the saved events do not belong to these particles and neighbourhood rows: 'ricochet edit STATE -o OUT "
+    "--forget-events' drops them (the run then predicts afresh, no longer bit-identical)";
+
+std::string eventRow(std::uint32_t i, const PendingEvent& e) {
+    return "<Events> row " + std::to_string(i) + " (kind " + std::to_string(int(e.kind)) + ", time " + formatDouble(e.time) +
+           ", partner " + std::to_string(e.partner) + ")";
+}
+
+/// A saved event is what predict() would give now, from the particle and the neighbourhood as loaded: a
+/// neighbourhood event equals the neighbourhood's next event (its data exactly, its time up to rounding); a pair
+/// event comes no later than it and names another particle whose count has not passed; none means that the
+/// neighbourhood has nothing either. An event that is not is refused: run would crash on foreign data, or let
+/// the particle pass its cell or list unseen.
+void checkSavedEvent(const System& sys, std::uint32_t i, const PendingEvent& e) {
+    // Predicted when the particle was last streamed, at its own time (predict() streams it first): asked at
+    // that time, the neighbourhood repeats the prediction (a strip refresh asked later may come out otherwise).
+    std::uint32_t data = 0;
+    const double asked = sys.dynamics->streams() ? std::min(sys.particles[i].t, sys.now) : sys.now;
+    const double crossing = sys.neighbourhood->nextEvent(i, asked, data);
+    const double slack = 1e-9 * (1 + std::fabs(sys.now) + (std::isfinite(crossing) ? std::fabs(crossing) : 0.0));
+    const std::string row = eventRow(i, e);
+    if (e.kind != PendingEvent::None && !(std::isfinite(e.time) && e.time >= sys.now))
+        throw InputError(row + ": the time is not finite and at or after the clock (now = " + formatDouble(sys.now) + ")" +
+                         kForgetEvents);
+    switch (e.kind) {
+        case PendingEvent::None:
+            if (std::isfinite(crossing))
+                throw InputError(row + ": no event, but the neighbourhood has one at " + formatDouble(crossing) + kForgetEvents);
+            return;
+        case PendingEvent::Pair:
+            if (e.partner >= sys.size() || e.partner == i)
+                throw InputError(row + ": partner " + std::to_string(e.partner) + " is " +
+                                 (e.partner == i ? "the particle itself" : "not a particle") + kForgetEvents);
+            if (e.partnerCount > sys.particles[e.partner].count)
+                throw InputError(row + ": partner_count " + std::to_string(e.partnerCount) + " is ahead of particle " +
+                                 std::to_string(e.partner) + "'s count " + std::to_string(sys.particles[e.partner].count) +
+                                 kForgetEvents);
+            if (e.time > crossing + slack)
+                throw InputError(row + ": the collision comes after the particle's neighbourhood event at " +
+                                 formatDouble(crossing) + kForgetEvents);
+            return;
+        case PendingEvent::Neighbourhood:
+            if (data != e.partner || !(std::fabs(e.time - crossing) <= slack))
+                throw InputError(row + ": the neighbourhood predicts event data " + std::to_string(data) + " at " +
+                                 formatDouble(crossing) + " from the saved positions and rows" + kForgetEvents);
+            return;
+    }
+    throw InputError(row + ": unknown event kind" + kForgetEvents);
+}
+
+}  // namespace
+
 void Scheduler::restoreEvents() {
     queue_.reset(std::uint32_t(sys_.size()), sys_.now, 1.0, 1);
     for (std::uint32_t i = 0; i < sys_.size(); ++i) {
         const PendingEvent& e = sys_.pendingEvents[i];
+        checkSavedEvent(sys_, i, e);
         queue_.update(i, e.time, ScheduledEvent{e.partner, e.partnerCount, e.kind});
     }
     tuneQueue();

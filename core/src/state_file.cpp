@@ -34,6 +34,10 @@ bool endsWith(const std::string& s, const std::string& suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+/// At most this much is read from a pipe or device (whose size is not known up front), or inflated by gunzip: a
+/// state of 10^6 particles is 226 MB of XML, and /dev/zero would otherwise be read until memory runs out.
+constexpr std::size_t kMaxStreamBytes = std::size_t(4) << 30;
+
 std::string gunzip(const std::string& bytes, const std::string& path) {
     z_stream z{};
     if (inflateInit2(&z, 15 + 32) != Z_OK) throw InputError(path + ": cannot initialise zlib");
@@ -58,6 +62,10 @@ std::string gunzip(const std::string& bytes, const std::string& path) {
             throw InputError(path + ": corrupt gzip data (" + (z.msg ? z.msg : "zlib error " + std::to_string(rc)) + ")");
         }
         out.append(buffer, sizeof buffer - z.avail_out);
+        if (out.size() > kMaxStreamBytes) {
+            inflateEnd(&z);
+            throw InputError(path + ": inflates to more than " + std::to_string(kMaxStreamBytes >> 30) + " GiB: not a state file");
+        }
         if (rc != Z_STREAM_END && z.avail_in == 0 && z.avail_out != 0) {
             inflateEnd(&z);
             throw InputError(path + ": truncated gzip file (the compressed stream ends early)");
@@ -146,10 +154,95 @@ void checkColumns(const ptree& element, const std::vector<std::string>& expected
 
 template <class Kind>
 std::unique_ptr<Kind> makePlugin(System& system, const std::string& kind, const ptree& element, const std::string& where) {
-    std::string type = attribute(element, "type", where);
-    const std::string at = where + "<" + kind + " type=\"" + type + "\">";
+    std::string type = attribute(element, "type", where + "<" + kind + ">");
+    const std::string at = where + "<" + kind + " type=" + (type.size() <= 80 ? "\"" + type + "\"" : echoed(type)) + ">";
     if (!Registry<Kind>::instance().find(type)) provideRecordedPlugin(type, element, at);
     return Registry<Kind>::instance().create(type, kind, element, at, system);
+}
+
+/// The elements a state's root may hold, each at most once (a second <Boundary> was ignored: the first won).
+const std::vector<std::string> kRootElements{"Clock", "Random", "SpeciesList", "Boundary", "Dynamics", "Interaction",
+                                             "Neighbourhood", "SystemEvents", "Outputs", "Particles", "Events"};
+
+/// The attributes of the elements that are not plugins (a plugin's are its schema's: Config refuses others).
+const std::vector<std::pair<std::string, std::vector<std::string>>> kCoreAttributes{
+    {"Ricochet", {"version"}},          {"Clock", {"time_origin", "now", "collisions", "events"}},
+    {"Random", {"seed", "engine"}},     {"SpeciesList", {}},
+    {"Species", {"id", "name", "mass", "diameter"}},
+    {"SystemEvents", {}},               {"Outputs", {}},
+    {"Particles", {"count", "columns"}}, {"Events", {"columns"}}};
+
+bool isMarkup(const std::string& name) { return name == "<xmlattr>" || name == "<xmlcomment>"; }
+
+/// Refuses a name that is not one of `known`, with the nearest one.
+void refuseUnknown(const std::string& name, const std::vector<std::string>& known, const std::string& what,
+                   const std::string& where) {
+    if (std::find(known.begin(), known.end(), name) != known.end()) return;
+    std::string message = where + ": unknown " + what + " " + echoed(name);
+    message += known.empty() ? " (none is read here)" : " (known: " + join(known, ", ") + "; did you mean '" + nearest(name, known) + "'?)";
+    throw InputError(message);
+}
+
+/// Whether `text` is well-formed UTF-8 (what the XML declaration says the file is).
+bool validUtf8(const std::string& text) {
+    for (std::size_t k = 0; k < text.size();) {
+        const unsigned char c = static_cast<unsigned char>(text[k]);
+        const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
+        if (extra < 0 || (extra == 1 && c < 0xC2) || k + std::size_t(extra) >= text.size() + (extra == 0)) return false;
+        for (int e = 1; e <= extra; ++e)
+            if ((static_cast<unsigned char>(text[k + std::size_t(e)]) & 0xC0) != 0x80) return false;
+        k += std::size_t(extra) + 1;
+    }
+    return true;
+}
+
+/// Every element of the tree: no attribute twice (the first would win silently), names and values in UTF-8.
+void checkAttributes(const ptree& element, const std::string& where) {
+    for (const auto& [name, child] : element) {
+        if (name == "<xmlcomment>") continue;
+        if (!validUtf8(name)) throw InputError(where + ": an element name is not valid UTF-8");
+        if (name != "<xmlattr>") {
+            checkAttributes(child, where + "<" + name + ">");
+            continue;
+        }
+        std::vector<std::string> seen;
+        for (const auto& [attribute, value] : child) {
+            if (std::find(seen.begin(), seen.end(), attribute) != seen.end())
+                throw InputError(where + ": attribute '" + attribute + "' is given twice");
+            seen.push_back(attribute);
+            if (!validUtf8(attribute) || !validUtf8(value.data()))
+                throw InputError(where + ": attribute " + echoed(attribute) + " is not valid UTF-8 (the file is read as UTF-8)");
+        }
+    }
+}
+
+/// The root's elements (known ones, each once), the lists' items, and the attributes of the core's elements.
+void checkStructure(const ptree& root, const std::string& at) {
+    checkAttributes(root, at + "<Ricochet>");
+    std::vector<std::string> seen;
+    auto checkCoreAttributes = [](const ptree& element, const std::string& name, const std::string& where) {
+        for (const auto& [known, attributes] : kCoreAttributes) {
+            if (known != name) continue;
+            if (auto attrs = element.get_child_optional("<xmlattr>"))
+                for (const auto& attribute : *attrs) refuseUnknown(attribute.first, attributes, "attribute", where);
+        }
+    };
+    checkCoreAttributes(root, "Ricochet", at + "<Ricochet>");
+    for (const auto& [name, element] : root) {
+        if (isMarkup(name)) continue;
+        refuseUnknown(name, kRootElements, "element", at + "<Ricochet>");
+        if (std::find(seen.begin(), seen.end(), name) != seen.end())
+            throw InputError(at + "<" + name + ">: a second <" + name + "> (a state has one)");
+        seen.push_back(name);
+        checkCoreAttributes(element, name, at + "<" + name + ">");
+        const std::string item = name == "SpeciesList" ? "Species" : name == "SystemEvents" ? "SystemEvent" : name == "Outputs" ? "Output" : "";
+        if (item.empty()) continue;
+        for (const auto& [childName, child] : element) {
+            if (isMarkup(childName)) continue;
+            refuseUnknown(childName, {item}, "element", at + "<" + name + ">");
+            if (item == "Species") checkCoreAttributes(child, item, at + "<" + name + "><" + item + ">");
+        }
+    }
 }
 
 void loadParticles(System& system, const ptree& element, const std::string& where) {
@@ -178,9 +271,17 @@ void loadParticles(System& system, const ptree& element, const std::string& wher
         p.t = rows.real(8);
         // A speed whose kinetic energy overflows would give infinite temperatures and collision times of 0.
         const double m = system.species[p.species].mass;
-        if (!std::isfinite(m * p.v.squaredNorm()) || !std::isfinite(m * p.v.squaredNorm() * double(count)))
-            throw InputError(where + ": particle " + std::to_string(id) + ": velocity (" + formatDouble(p.v.x()) + ", " +
-                             formatDouble(p.v.y()) + ", " + formatDouble(p.v.z()) + ") is too large (its kinetic energy overflows)");
+        if (!std::isfinite(m * p.v.squaredNorm()) || !std::isfinite(m * p.v.squaredNorm() * double(count))) {
+            // The larger of the two factors is the one at fault.
+            const bool massAtFault = m >= p.v.squaredNorm();
+            throw InputError(where + ": particle " + std::to_string(id) + ": " +
+                             (massAtFault
+                                  ? "the mass " + formatDouble(m) + " of species " + std::to_string(s) + " ('" +
+                                        system.species[p.species].name + "') is too large"
+                                  : "velocity (" + formatDouble(p.v.x()) + ", " + formatDouble(p.v.y()) + ", " +
+                                        formatDouble(p.v.z()) + ") is too large") +
+                             " (the kinetic energy m v^2 overflows)");
+        }
         long long c = rows.integer(9);
         if (c < 0 || c > UINT32_MAX) throw InputError(where + ": particle " + std::to_string(id) + ": bad count");
         p.count = std::uint32_t(c);
@@ -189,6 +290,33 @@ void loadParticles(System& system, const ptree& element, const std::string& wher
     if ((long long)system.particles.size() != count)
         throw InputError(where + ": count=" + std::to_string(count) + " but " + std::to_string(system.particles.size()) +
                          " particle rows");
+}
+
+/// One <Events> row, checked against what the loader knows at this point (the clock and the particles); what
+/// the neighbourhood predicts is compared when a scheduler starts (Scheduler::restoreEvents).
+PendingEvent eventFromRow(const System& system, const TextRows& rows, const std::string& where) {
+    const std::size_t id = rows.row();
+    const std::string row = where + ": row " + std::to_string(id);
+    PendingEvent e;
+    const long long kind = rows.integer(2);
+    if (kind < 0 || kind > 2) throw InputError(row + ": kind " + std::to_string(kind) + " is not 0, 1 or 2");
+    e.kind = PendingEvent::Kind(kind);
+    const long long partner = rows.integer(3), partnerCount = rows.integer(4);
+    if (partner < 0 || partner > (long long)UINT32_MAX)
+        throw InputError(row + ": partner " + std::to_string(partner) + " is outside [0, 2^32)");
+    if (partnerCount < 0 || partnerCount > (long long)UINT32_MAX)
+        throw InputError(row + ": partner_count " + std::to_string(partnerCount) + " is outside [0, 2^32)");
+    e.partner = std::uint32_t(partner);
+    e.partnerCount = std::uint32_t(partnerCount);
+    if (e.kind == PendingEvent::None) return e;  // its time is inf and unread
+    e.time = rows.real(1);
+    if (e.time < system.now)
+        throw InputError(row + ": time " + formatDouble(e.time) + " is before the clock (now = " + formatDouble(system.now) +
+                         "): an event in the past");
+    if (e.kind == PendingEvent::Pair && (std::size_t(partner) >= system.size() || std::size_t(partner) == id))
+        throw InputError(where + ": particle " + std::to_string(id) + ": partner " + std::to_string(partner) +
+                         (std::size_t(partner) == id ? " is the particle itself" : " does not exist"));
+    return e;
 }
 
 void loadEvents(System& system, const ptree& element, const std::string& where) {
@@ -200,15 +328,7 @@ void loadEvents(System& system, const ptree& element, const std::string& where) 
         long long id = rows.integer(0);
         if (id != (long long)rows.row()) throw InputError(where + ": row " + std::to_string(rows.row()) + " has id " + std::to_string(id));
         if (std::size_t(id) >= system.size()) throw InputError(where + ": more event rows than particles");
-        PendingEvent& e = system.pendingEvents[std::size_t(id)];
-        long long kind = rows.integer(2);
-        if (kind < 0 || kind > 2) throw InputError(where + ": row " + std::to_string(id) + ": kind " + std::to_string(kind) + " is not 0, 1 or 2");
-        e.kind = PendingEvent::Kind(kind);
-        e.time = e.kind == PendingEvent::None ? INFINITY : rows.real(1);
-        e.partner = std::uint32_t(rows.integer(3));
-        e.partnerCount = std::uint32_t(rows.integer(4));
-        if (e.kind == PendingEvent::Pair && e.partner >= system.size())
-            throw InputError(where + ": particle " + std::to_string(id) + ": partner " + std::to_string(e.partner) + " does not exist");
+        system.pendingEvents[std::size_t(id)] = eventFromRow(system, rows, where);
         ++n;
     }
     if (n != system.size()) throw InputError(where + ": " + std::to_string(n) + " event rows for " + std::to_string(system.size()) + " particles");
@@ -217,6 +337,28 @@ void loadEvents(System& system, const ptree& element, const std::string& where) 
 }  // namespace
 
 namespace {
+
+/// A pipe's or device's bytes, up to kMaxStreamBytes. Plain text with a zero byte is no XML (/dev/zero): refused
+/// at the first piece. Gzip data may hold any byte.
+std::string readStream(std::istream& in, const std::string& path) {
+    std::string bytes;
+    std::vector<char> piece(1 << 16);  // read() fills it whole but for the last: the first holds the magic
+    bool gzip = false;
+    while (in.read(piece.data(), std::streamsize(piece.size())) || in.gcount() > 0) {
+        const std::size_t n = std::size_t(in.gcount());
+        if (bytes.empty()) gzip = n >= 2 && (unsigned char)piece[0] == 0x1f && (unsigned char)piece[1] == 0x8b;
+        const char* zero = gzip ? nullptr : static_cast<const char*>(std::memchr(piece.data(), '\0', n));
+        if (zero)
+            throw InputError(path + ": holds a zero byte at offset " + std::to_string(bytes.size() + std::size_t(zero - piece.data())) +
+                             ": not a state file (neither XML nor gzip)");
+        if (bytes.size() + n > kMaxStreamBytes)
+            throw InputError(path + ": more than " + std::to_string(kMaxStreamBytes >> 30) +
+                             " GiB read from a pipe or device and no end: not a state file (a regular file may be larger)");
+        bytes.append(piece.data(), n);
+        if (!in) break;
+    }
+    return bytes;
+}
 
 /// The file's bytes as they are on disk, and whether they are gzip-compressed. Throws InputError naming the file.
 /// With `plainFromDisk`, a regular file that is not compressed is only checked, and "" returned: its text is
@@ -247,9 +389,7 @@ std::string readFileBytes(const std::string& path, bool& compressed, bool plainF
             bytes += rest.str();
         }
     } else {
-        std::ostringstream buffer;
-        buffer << in.rdbuf();
-        bytes = buffer.str();
+        bytes = readStream(in, path);
     }
     if (in.bad()) throw InputError(path + ": cannot read (" + std::strerror(errno) + ")");
     if (bytes.empty()) throw InputError(path + ": the file is empty");
@@ -369,7 +509,7 @@ void writeProducedAtomically(const std::vector<std::pair<std::string, Producer>>
             temporaries[k].clear();
             abandon(k);
             std::string others = files.size() > 1 ? "; no output of this command was replaced" : "";
-            throw InputError(path + ": write failed (" + std::strerror(error) + "); the previous file is untouched" + others);
+            throw WriteError(path + ": write failed (" + std::strerror(error) + "); the previous file is untouched" + others);
         }
     }
     // Phase 2: rename each temporary over its target (atomic per file).
@@ -423,8 +563,19 @@ ptree parseXml(std::string text, const std::string& path) {
     try {
         rx::xml_document<char> doc;
         doc.parse<kFlags>(text.data());  // in place: the text is ours, and ends in a terminating zero
-        for (rx::xml_node<char>* child = doc.first_node(); child; child = child->next_sibling())
+        std::string root;
+        for (rx::xml_node<char>* child = doc.first_node(); child; child = child->next_sibling()) {
+            if (child->type() == rx::node_element) {
+                // One document per file: a second root (two files joined, trailing markup) was read silently.
+                if (!root.empty())
+                    throw InputError(path + ": a second root element <" + std::string(child->name(), child->name_size()) +
+                                     "> after <" + root + "> (a file holds one XML document)");
+                root.assign(child->name(), child->name_size());
+            } else if (child->type() == rx::node_data || child->type() == rx::node_cdata) {
+                throw InputError(path + ": text outside the root element (trailing garbage?)");
+            }
             boost::property_tree::xml_parser::read_xml_node(child, tree, boost::property_tree::xml_parser::trim_whitespace);
+        }
     } catch (const rx::parse_error& e) {
         const long line = long(std::count(text.data(), e.where<char>(), '\n') + 1);
         throw InputError(path + ": malformed XML at line " + std::to_string(line) + ": " + e.what());
@@ -484,20 +635,35 @@ void addPluginFromTree(System& system, const std::string& kind, const ptree& ele
 
 namespace {
 
+/// For an overlap at the clock's time: which of the pair is stored at an earlier time and was moved on to now
+/// (a wrong particle time shows as an overlap there).
+std::string movedSince(const System& sys, std::uint32_t i, std::uint32_t j) {
+    for (std::uint32_t k : {i, j}) {
+        const Particle& p = sys.particles[k];
+        if (p.t != sys.now)
+            return " at the clock's time now = " + formatDouble(sys.now) + ", to which particle " + std::to_string(k) +
+                   " is moved from its own time t = " + formatDouble(p.t) + " (is that time right?)";
+    }
+    return "";
+}
+
 /// What a run cannot start from: particles outside the box, particle times the clock has not reached or has
 /// long passed, overlapping spheres. Only for states whose particles move (not DSMC velocity samples).
 void checkLoadedPhysics(const System& sys, const std::string& at) {
-    if (!sys.dynamics->streams()) return;
     const Vec3& L = sys.boundary->length();
-    for (std::size_t i = 0; i < sys.size(); ++i) {
+    for (std::size_t i = 0; i < sys.size(); ++i) {  // velocity samples too: `check` refuses them outside the box
         const Particle& p = sys.particles[i];
-        const std::string particle = at + "<Particles>: particle " + std::to_string(i);
         for (int a = 0; a < 3; ++a) {
             const double slack = 1e-9 * L[a];
             if (p.r[a] < -slack || p.r[a] > L[a] + slack)
-                throw InputError(particle + " is outside the box (" + "xyz"[a] + " = " + formatDouble(p.r[a]) +
-                                 ", box length " + formatDouble(L[a]) + ")");
+                throw InputError(at + "<Particles>: particle " + std::to_string(i) + " is outside the box (" + "xyz"[a] +
+                                 " = " + formatDouble(p.r[a]) + ", box length " + formatDouble(L[a]) + ")");
         }
+    }
+    if (!sys.dynamics->streams()) return;
+    for (std::size_t i = 0; i < sys.size(); ++i) {
+        const Particle& p = sys.particles[i];
+        const std::string particle = at + "<Particles>: particle " + std::to_string(i);
         // Particles are stored at their own time t <= now, and none flies further than a box length unseen.
         if (p.t > sys.now + 1e-9 * (1 + std::fabs(sys.now)))
             throw InputError(particle + ": time t = " + formatDouble(p.t) + " is later than the clock (now = " +
@@ -516,7 +682,7 @@ void checkLoadedPhysics(const System& sys, const std::string& at) {
             const Overlap& o = overlaps.front();
             throw InputError(at + "<Particles>: particles " + std::to_string(o.i) + " and " + std::to_string(o.j) +
                              " overlap by " + formatDouble(o.depth) + " (contact distance " +
-                             formatDouble(0.5 * (sys.diameter(o.i) + sys.diameter(o.j))) + ")");
+                             formatDouble(0.5 * (sys.diameter(o.i) + sys.diameter(o.j))) + ")" + movedSince(sys, o.i, o.j));
         }
     }
 }
@@ -534,9 +700,10 @@ std::unique_ptr<System> stateFromTree(const ptree& tree, const std::string& path
     const std::string at = path + ": ";
     std::string version = attribute(root, "version", at + "<Ricochet>");
     if (version != std::to_string(kFormatVersion))
-        throw InputError(at + "<Ricochet version=\"" + version + "\">: this build reads format version " +
+        throw InputError(at + "<Ricochet version=" + (version.size() <= 80 ? "\"" + version + "\"" : echoed(version)) + ">: this build reads format version " +
                          std::to_string(kFormatVersion));
 
+    checkStructure(root, at);
     const ptree& clock = child(root, "Clock", at + "<Ricochet>");
     const std::string clockAt = at + "<Clock>";
     sys.timeOrigin = parseDouble(attribute(clock, "time_origin", clockAt), clockAt + ": time_origin");
@@ -549,6 +716,8 @@ std::unique_ptr<System> stateFromTree(const ptree& tree, const std::string& path
     }
 
     const ptree& random = child(root, "Random", at + "<Ricochet>");
+    if (auto engine = random.get_optional<std::string>("<xmlattr>.engine"); engine && *engine != "mt19937_64")
+        throw InputError(at + "<Random>: engine=" + echoed(*engine) + ": this build has the generator mt19937_64 only");
     {  // any 64-bit unsigned seed (edit --seed takes them all)
         const std::string text = attribute(random, "seed", at + "<Random>");
         std::uint64_t seed = 0;

@@ -22,6 +22,14 @@ std::string formatDouble(double x) {
     return std::string(buffer, result.ptr);
 }
 
+std::string echoed(std::string_view text) {
+    constexpr std::size_t kLongest = 80;  // a 3 MB value is not echoed whole into a one-line error
+    if (text.size() <= kLongest) return "'" + std::string(text) + "'";
+    std::size_t cut = kLongest;
+    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+    return "'" + std::string(text.substr(0, cut)) + "...' (" + std::to_string(text.size()) + " characters)";
+}
+
 double parseDouble(std::string_view text, const std::string& what) {
     std::string s(text);
     const char* begin = s.c_str();
@@ -31,8 +39,8 @@ double parseDouble(std::string_view text, const std::string& what) {
     double x = std::strtod(begin, &end);
     while (end && *end == ' ') ++end;
     if (end == begin || *end != '\0')
-        throw InputError(what + ": '" + s + "' is not a number");
-    if (!std::isfinite(x)) throw InputError(what + ": '" + s + "' is not a finite number");
+        throw InputError(what + ": " + echoed(s) + " is not a number");
+    if (!std::isfinite(x)) throw InputError(what + ": " + echoed(s) + " is not a finite number");
     return x;
 }
 
@@ -44,8 +52,8 @@ long long parseInteger(std::string_view text, const std::string& what) {
     errno = 0;
     long long x = std::strtoll(begin, &end, 10);
     while (end && *end == ' ') ++end;
-    if (end == begin || *end != '\0' || errno == ERANGE)
-        throw InputError(what + ": '" + s + "' is not an integer");
+    if (end == begin || *end != '\0') throw InputError(what + ": " + echoed(s) + " is not an integer");
+    if (errno == ERANGE) throw InputError(what + ": " + echoed(s) + " is out of range (integers here lie in [-2^63, 2^63))");
     return x;
 }
 

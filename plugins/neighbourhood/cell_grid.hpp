@@ -25,12 +25,40 @@ public:
     /// whose centres see the 27 cells around their own: at least 3 per side, or `who` says why not.
     static void cellsOfReach(const Vec3& L, double reach, const std::string& who, int n[3]) {
         for (int a = 0; a < 3; ++a) {
-            n[a] = int(std::floor(L[a] / (reach * (1 + 1e-9))));
+            const double count = std::floor(L[a] / (reach * (1 + 1e-9)));
+            refuseTooMany(count, L, a, reach, who);
+            n[a] = int(count);
             if (n[a] < 3)
                 throw InputError(who + ": the box is too small: L_" + std::string(1, "xyz"[a]) + " = " + formatDouble(L[a]) +
                                  " holds " + std::to_string(n[a]) + " cells of sigma_max + shell = " + formatDouble(reach) +
                                  " (at least 3 are needed); use more particles or a smaller shell");
         }
+        refuseTooMany(double(n[0]) * n[1] * n[2], L, -1, reach, who);
+    }
+    /// Cells along one axis (or, axis -1, in all) that an int, and the memory, can hold.
+    static constexpr double kMaxCellsPerAxis = 1 << 20, kMaxCells = double(1u << 31);
+    /// Refuses `count` cells of `width` along axis `axis` of L (-1: the whole grid) if there are more than a grid
+    /// can have: a box of 10^300 would overflow the count.
+    static void refuseTooMany(double count, const Vec3& L, int axis, double width, const std::string& who) {
+        const double most = axis < 0 ? kMaxCells : kMaxCellsPerAxis;
+        if (count <= most) return;
+        const std::string where = axis < 0 ? "the box " + formatDouble(L[0]) + " x " + formatDouble(L[1]) + " x " + formatDouble(L[2])
+                                           : "L_" + std::string(1, "xyz"[axis]) + " = " + formatDouble(L[axis]);
+        throw InputError(who + ": " + where + " holds " + formatDouble(count) + " cells of width " + formatDouble(width) +
+                         " (at most " + formatDouble(most) + "): the box is far too large for its particles");
+    }
+    /// How far position r lies outside cell c (0 inside), along the axis where it lies farthest; `axis` says which.
+    double distanceOutside(std::uint32_t c, const Vec3& r, const Vec3& L, int& axis) const {
+        int k[3];
+        coords(c, k);
+        double worst = 0;
+        axis = 0;
+        for (int a = 0; a < 3; ++a) {
+            const double lo = k[a] * width_[a], hi = k[a] + 1 == n_[a] ? L[a] : (k[a] + 1) * width_[a];
+            const double d = std::max(lo - r[a], r[a] - hi);
+            if (d > worst) worst = d, axis = a;
+        }
+        return worst;
     }
     /// n[a] cells along each axis of a box of sides L.
     void setUp(const int n[3], const Vec3& L) {

@@ -52,6 +52,7 @@ public:
         const double width = std::max({sys_.interaction->range(), minWidth_, sparse});
         int n[3];
         for (int a = 0; a < 3; ++a) {
+            CellGrid::refuseTooMany(std::floor(L[a] / width), L, a, width, "CellList");
             n[a] = int(std::floor(L[a] / width));
             if (n[a] < 3)
                 throw InputError("CellList: the box is too small: L_" + std::string(1, "xyz"[a]) + " = " +
@@ -64,6 +65,7 @@ public:
                                       : std::string(", i.e. L >= 3 sigma_max")) +
                                  "); use more particles");
         }
+        CellGrid::refuseTooMany(double(n[0]) * n[1] * n[2], L, -1, width, "CellList");
         grid_.setUp(n, L);
         if (sliding_ && n[0] < 3 + kStripSlack)
             throw InputError("CellList: with Lees-Edwards images the box needs at least " + std::to_string(3 + kStripSlack) +
@@ -78,8 +80,10 @@ public:
         for (std::uint32_t i = 0; i < sys_.size(); ++i) {
             std::uint32_t c = loaded_.empty() ? grid_.cellOfPosition(sys_.particles[i].r) : loaded_[i];
             if (c >= cells) throw InputError("CellList: saved cell " + std::to_string(c) + " of particle " + std::to_string(i) + " is outside the grid");
+            if (loadedFromFile_) refuseStrayMember(i, c);
             member[i] = c;
         }
+        loadedFromFile_ = false;
         decltype(loaded_)().swap(loaded_);  // freed: not needed once built
         built_ = true;
         grid_.fill(member);
@@ -204,15 +208,31 @@ public:
         }
         if (loaded_.size() != sys_.size())
             throw InputError(where + "<Cells>: expected " + std::to_string(sys_.size()) + " cell indices, read " + std::to_string(loaded_.size()));
+        loadedFromFile_ = true;
     }
 
     void forgetParticleState() override {
         loaded_.clear();
         built_ = false;
+        loadedFromFile_ = false;
     }
 
 private:
     static constexpr std::uint32_t kStripRefresh = 6;
+
+    /// A saved cell must hold its particle (at the particle's own time, up to rounding at a face): a particle
+    /// filed in a distant cell sees the wrong candidates and leaves the box unseen.
+    void refuseStrayMember(std::uint32_t i, std::uint32_t c) const {
+        const Vec3& L = sys_.boundary->length();
+        int axis = 0;
+        const double outside = grid_.distanceOutside(c, sys_.particles[i].r, L, axis);
+        if (outside > 1e-9 * L[axis])
+            throw InputError("CellList: <Cells> entry " + std::to_string(i) + ": saved cell " + std::to_string(c) +
+                             " does not hold particle " + std::to_string(i) + " (its " + "xyz"[axis] + " = " +
+                             formatDouble(sys_.particles[i].r[axis]) + " lies " + formatDouble(outside) +
+                             " outside); the saved cells do not belong to these particles: 'ricochet edit STATE -o OUT "
+                             "--forget-events' drops them with the events");
+    }
     /// The strip is valid while the offset moves this many cell widths: wider strips cost more candidates
     /// per prediction across the boundary, narrower ones more refresh events. 2 measured best (doc/performance.md).
     static constexpr int kStripSlack = 2;
@@ -427,6 +447,7 @@ private:
     System& sys_;
     double minWidth_;
     CellGrid grid_;  ///< the cell of each particle is saved
+    bool loadedFromFile_ = false;  ///< loaded_ came from a file (and is checked against the positions)
     std::vector<std::uint32_t> loaded_;
     bool built_ = false;
     bool sliding_ = false;

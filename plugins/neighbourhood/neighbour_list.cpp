@@ -162,9 +162,14 @@ public:
         TextRows rows(*centres, {"x", "y", "z", "rebuild", "window"}, where + "<Centres>", "row", 1);
         loaded_.clear();
         loaded_.reserve(sys_.size());
-        while (loaded_.size() <= sys_.size() && rows.next())
-            loaded_.push_back(Saved{Vec3(rows.real(0), rows.real(1), rows.real(2)), std::uint64_t(rows.integer(3)),
-                                    std::int32_t(rows.integer(4))});
+        while (loaded_.size() <= sys_.size() && rows.next()) {
+            const long long rebuilt = rows.integer(3), window = rows.integer(4);
+            const std::string row = where + "<Centres> row " + std::to_string(rows.row() + 1);
+            if (rebuilt < 0) throw InputError(row + ": rebuild " + std::to_string(rebuilt) + " is negative (a sequence number)");
+            if (window < 0 || window > INT32_MAX) throw InputError(row + ": window " + std::to_string(window) + " is negative or too large");
+            loaded_.push_back(Saved{Vec3(rows.real(0), rows.real(1), rows.real(2)), std::uint64_t(rebuilt), std::int32_t(window)});
+        }
+        loadedFromFile_ = true;
         if (loaded_.size() != sys_.size())
             throw InputError(where + "<Centres>: expected " + std::to_string(sys_.size()) +
                              " rows of 5 numbers (x y z rebuild window), read " + std::to_string(loaded_.size()));
@@ -173,6 +178,7 @@ public:
     void forgetParticleState() override {
         loaded_.clear();
         built_ = false;
+        loadedFromFile_ = false;
     }
 
 private:
@@ -279,6 +285,7 @@ private:
             } else {
                 centre_[i] = Centre{loaded_[i].centre, loaded_[i].rebuilt};
                 refuseOutsideTheBox(i);
+                if (loadedFromFile_) refuseFarFromCentre(i);
                 window_[i] = loaded_[i].window;
                 if (window_[i] < 0 || window_[i] >= grid_.cells(0))
                     throw InputError("NeighbourList: saved window " + std::to_string(window_[i]) + " of particle " +
@@ -286,6 +293,7 @@ private:
             }
         }
         decltype(loaded_)().swap(loaded_);  // freed: at N = 10^6 it is tens of MB while the lists are built
+        loadedFromFile_ = false;
         built_ = true;
         lastRebuild_ = 0;
         for (const Centre& c : centre_) lastRebuild_ = std::max(lastRebuild_, c.rebuilt);
@@ -716,6 +724,16 @@ private:
                                  std::string(1, "xyz"[a]) + " = " + formatDouble(centre_[i].r[a]) + " lies outside the box [0, " +
                                  formatDouble(L[a]) + "]");
     }
+    /// A particle stays within shell/2 of its list's centre (it rebuilds when it leaves that sphere or the box):
+    /// one farther away may meet particles its list lacks.
+    void refuseFarFromCentre(std::uint32_t i) const {
+        const double distance = (sys_.particles[i].r - centre_[i].r).norm();
+        if (distance > 0.5 * shell_ * (1 + 1e-6))
+            throw InputError("NeighbourList: <Centres> row " + std::to_string(i + 1) + ": particle " + std::to_string(i) +
+                             " lies " + formatDouble(distance) + " from its list's centre, more than shell/2 = " +
+                             formatDouble(0.5 * shell_) + "; the saved centres do not belong to these particles: "
+                             "'ricochet edit STATE -o OUT --forget-events' drops them with the events");
+    }
     /// A centre may lie outside its cell by rounding (cellOfPosition clamps and floors); leaving out cells
     /// beyond the cutoff (appendNearbyCentres) is exact only while every centre is within cellMargin_ of its
     /// cell. One that is not (an edited state, say) turns that off for good: slower, never wrong.
@@ -763,6 +781,7 @@ private:
     std::vector<std::int32_t> window_;
     std::uint64_t lastRebuild_ = 0;
     std::vector<Saved> loaded_;
+    bool loadedFromFile_ = false;  ///< loaded_ came from a file (and is checked against the positions)
     bool built_ = false;
     CellGrid grid_;  ///< of the centres
     PairLists lists_;

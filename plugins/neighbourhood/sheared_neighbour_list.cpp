@@ -179,12 +179,14 @@ public:
         if (loaded_.size() != sys_.size())
             throw InputError(where + "<Centres>: expected " + std::to_string(sys_.size()) +
                              " rows of 5 numbers (x y z time rebuild), read " + std::to_string(loaded_.size()));
+        loadedFromFile_ = true;
     }
 
     void forgetParticleState() override {
         loaded_.clear();
         loadedRebuilt_.clear();
         built_ = false;
+        loadedFromFile_ = false;
     }
 
 private:
@@ -412,6 +414,23 @@ private:
     }
 #endif
 
+    /// A saved centre was placed at or before the clock, and its particle is still within shell/2 of it (it
+    /// rebuilds on leaving): otherwise its list may lack particles it meets.
+    void refuseStrayCentre(std::uint32_t i) const {
+        const Centre& c = centre_[i];
+        const Particle& p = sys_.particles[i];
+        const std::string row = "ShearedNeighbourList: <Centres> row " + std::to_string(i + 1) + ": ";
+        if (c.since > sys_.now + 1e-9 * (1 + std::fabs(sys_.now)))
+            throw InputError(row + "time " + formatDouble(c.since) + " is later than the clock (now = " + formatDouble(sys_.now) +
+                             ")" + kForget);
+        const double distance = Vec3(p.r.x() - xAt(c, p.t), p.r.y() - c.y, p.r.z() - c.z).norm();
+        if (distance > 0.5 * shell_ * (1 + 1e-6))
+            throw InputError(row + "particle " + std::to_string(i) + " lies " + formatDouble(distance) +
+                             " from its list's centre, more than shell/2 = " + formatDouble(0.5 * shell_) + kForget);
+    }
+    static constexpr const char* kForget = "; the saved centres do not belong to these particles: 'ricochet edit STATE -o OUT "
+                                           "--forget-events' drops them with the events";
+
     // --- Centres and lists ----------------------------------------------------------------------------
     /// Centres, in order of preference: the saved ones, the ones this list already has (a new scheduler on
     /// the same system), the positions now (a new or edited state: all "rebuilt" at once, sequence 0).
@@ -430,12 +449,14 @@ private:
                 centre_[i] = loaded_[i];
                 centre_[i].drift = driftAt(loaded_[i].y);
                 rebuilt_[i] = loadedRebuilt_[i];
+                if (loadedFromFile_) refuseStrayCentre(i);
             }
         }
         faceFree_.resize(sys_.size());
         for (std::uint32_t i = 0; i < sys_.size(); ++i) faceFree_[i] = facesOutOfReach(centre_[i]);
         decltype(loaded_)().swap(loaded_);  // freed: at N = 10^6 it is tens of MB while the lists are built
         decltype(loadedRebuilt_)().swap(loadedRebuilt_);  // freed, as loaded_
+        loadedFromFile_ = false;
         built_ = true;
         lastRebuild_ = rebuilt_.empty() ? 0 : *std::max_element(rebuilt_.begin(), rebuilt_.end());
     }
@@ -504,6 +525,7 @@ private:
     std::uint64_t lastRebuild_ = 0;
     std::vector<Centre> loaded_;
     std::vector<std::uint64_t> loadedRebuilt_;
+    bool loadedFromFile_ = false;  ///< loaded_ came from a file (and is checked against the positions)
     bool built_ = false;
     CellGrid grid_;  ///< of the centres in sheared coordinates (xi, y, z)
     Mirror mirror_;

@@ -50,6 +50,105 @@ def particle_row(text: str, i: int, column: int, value: str) -> str:
     return head + "<Particles" + open_tag + ">" + "\n".join(lines) + "</Particles>" + tail
 
 
+def section_rows(text: str, tag: str):
+    """(head, rows, tail) of the text of element <tag ...>rows</tag>: rows as lists of fields."""
+    start = text.index("<" + tag)
+    open_end = text.index(">", start) + 1
+    end = text.index("</" + tag + ">", open_end)
+    return text[:open_end], [line.split() for line in text[open_end:end].split("\n")], text[end:]
+
+
+def edit_rows(text: str, tag: str, change) -> str:
+    """Applies change(rows) to the rows (lists of fields, blank lines included) of <tag>."""
+    head, rows, tail = section_rows(text, tag)
+    change(rows)
+    return head + "\n".join(" ".join(r) for r in rows) + tail
+
+
+def event_rows(text: str):
+    return [r for r in section_rows(text, "Events")[1] if r]
+
+
+def set_event(text: str, i: int, **fields) -> str:
+    """Sets fields (time, kind, partner, partner_count) of the <Events> row of particle i."""
+    columns = {"time": 1, "kind": 2, "partner": 3, "partner_count": 4}
+    def change(rows):
+        for r in rows:
+            if r and r[0] == str(i):
+                for name, value in fields.items(): r[columns[name]] = str(value)
+                return
+        raise AssertionError(f"no event row {i}")
+    return edit_rows(text, "Events", change)
+
+
+def first_event(text: str, kind: int) -> int:
+    """The first particle whose saved event has this kind."""
+    for r in event_rows(text):
+        if r[2] == str(kind): return int(r[0])
+    raise AssertionError(f"no event of kind {kind}")
+
+
+def swap_cells(text: str) -> str:
+    """Swaps the first two different values of <Cells>."""
+    def change(rows):
+        flat = [(a, b) for a, r in enumerate(rows) for b in range(len(r))]
+        (a0, b0) = flat[0]
+        for (a, b) in flat[1:]:
+            if rows[a][b] != rows[a0][b0]:
+                rows[a][b], rows[a0][b0] = rows[a0][b0], rows[a][b]
+                return
+    return edit_rows(text, "Cells", change)
+
+
+def set_centre(text: str, row: int, column: int, value: str) -> str:
+    """Sets a field of row `row` (from 0) of <Centres>."""
+    def change(rows):
+        live = [r for r in rows if r]
+        live[row][column] = value
+    return edit_rows(text, "Centres", change)
+
+
+def all_event_times(text: str, value: str) -> str:
+    def change(rows):
+        for r in rows:
+            if r and r[2] != "0": r[1] = value
+    return edit_rows(text, "Events", change)
+
+
+def saved_row_families(add_plain, bases):
+    """Generated cases of the saved rows' families, for every base state (one per neighbourhood that saves rows):
+    each event kind turned into each other one, partners out of range or the particle itself, times in the past,
+    far in the future or all at 10^300, and each neighbourhood's own rows made inconsistent with the positions."""
+    add = lambda name, data, *expect: add_plain(name, gz(data.encode()), *expect)
+    for tag, text in bases:
+        now = re.search(r'now="([^"]+)"', text).group(1)
+        pair, crossing = first_event(text, 1), first_event(text, 2)
+        n = len(event_rows(text))
+        g = lambda name: f"gen_{tag}_{name}.xml.gz"
+        add(g("pair_to_none"), set_event(text, pair, kind=0), f"<Events> row {pair}", "no event", "--forget-events", "@run,check")
+        add(g("pair_to_crossing"), set_event(text, pair, kind=2), f"<Events> row {pair}", "--forget-events", "@run,check")
+        add(g("crossing_to_none"), set_event(text, crossing, kind=0), f"<Events> row {crossing}", "no event", "@run,check")
+        add(g("crossing_data_minus1"), set_event(text, crossing, partner=-1), f"row {crossing}", "partner -1", "outside [0, 2^32)")
+        add(g("crossing_data_huge"), set_event(text, crossing, partner=1000000), f"<Events> row {crossing}",
+            "event data", "@run,check")
+        add(g("crossing_data_next"), set_event(text, crossing, partner=int(event_rows(text)[crossing][3]) ^ 1),
+            f"<Events> row {crossing}", "event data", "@run,check")
+        add(g("crossing_late"), set_event(text, crossing, time=float(event_rows(text)[crossing][1]) + 0.5),
+            f"<Events> row {crossing}", "event data", "@run,check")
+        add(g("pair_partner_minus1"), set_event(text, pair, partner=-1), f"row {pair}", "partner -1")
+        add(g("pair_partner_count"), set_event(text, pair, partner=n), f"particle {pair}", f"partner {n}", "does not exist")
+        add(g("pair_partner_self"), set_event(text, pair, partner=pair), f"particle {pair}", "the particle itself")
+        add(g("pair_count_ahead"), set_event(text, pair, partner_count=4000000000), f"<Events> row {pair}",
+            "partner_count 4000000000", "@run,check")
+        add(g("pair_time_past"), set_event(text, pair, time=float(now) - 1), f"row {pair}", "before the clock")
+        add(g("crossing_time_past"), set_event(text, crossing, time=float(now) - 1), f"row {crossing}", "before the clock")
+        add(g("pair_time_1e300"), set_event(text, pair, time="1e300"), f"<Events> row {pair}", "@run,check")
+        add(g("all_times_1e300"), all_event_times(text, "1e300"), "<Events> row", "@run,check")
+        add(g("kind_3"), set_event(text, pair, kind=3), f"row {pair}", "kind 3")
+        add(g("kind_minus1"), set_event(text, pair, kind=-1), f"row {pair}", "kind -1")
+        add(g("partner_count_minus1"), set_event(text, pair, partner_count=-1), f"row {pair}", "partner_count -1")
+
+
 def cases():
     V = open(os.path.join(HERE, "valid.xml")).read()
     W = open(os.path.join(HERE, "valid_running.xml")).read()
@@ -137,6 +236,65 @@ def cases():
     add("cells_count.xml", re.sub(r"<Cells>\n8 ", "<Cells>\n", W), "<Cells>", "16 cell indices")
     add("centre_outside_box.xml", re.sub(r"<Centres>\n[0-9.e+-]+ ", "<Centres>\n-0.75 ", N, count=1),
         "<Centres> row 1", "x = -0.75", "outside the box", "@run,check")
+
+    # Saved events and neighbourhood rows that do not belong to the particles (states written after a run).
+    S = open(os.path.join(HERE, "valid_sheared.xml")).read()
+    D = open(os.path.join(HERE, "valid_dsmc.xml")).read()
+    add("events_self_partner.xml", set_event(W, first_event(W, 1), partner=first_event(W, 1)), "the particle itself")
+    add("events_in_the_past.xml", set_event(W, first_event(W, 1), time="3"), "before the clock", "an event in the past")
+    add("events_partner_minus1.xml", set_event(W, first_event(W, 2), partner=-1), "partner -1", "outside [0, 2^32)")
+    add("events_partner_million.xml", set_event(W, first_event(W, 2), partner=1000000), "<Events> row", "event data",
+        "--forget-events", "@run,check")
+    add("events_all_1e300.xml", all_event_times(W, "1e300"), "<Events> row", "--forget-events", "@run,check")
+    add("events_lists_pair_to_crossing.xml", set_event(N, first_event(N, 1), kind=2), "<Events> row", "event data",
+        "@run,check")
+    add("cells_swapped.xml", swap_cells(W), "<Cells> entry", "does not hold particle", "--forget-events", "@run,check")
+    add("centres_negative_rebuild.xml", set_centre(N, 0, 3, "-25"), "<Centres> row 1", "rebuild -25", "negative")
+    add("centres_negative_window.xml", set_centre(N, 0, 4, "-1"), "<Centres> row 1", "window -1")
+    add("centres_far.xml", set_centre(N, 2, 0, str(float(section_rows(N, "Centres")[1][3][0]) + 0.45)),
+        "<Centres> row 3", "from its list's centre", "--forget-events", "@run,check")
+    add("sheared_centres_future.xml", set_centre(S, 0, 3, "1e6"), "<Centres> row 1", "later than the clock", "@run,check")
+    add("sheared_centres_far.xml", set_centre(S, 1, 1, str(float(section_rows(S, "Centres")[1][2][1]) + 0.45)),
+        "<Centres> row 2", "from its list's centre", "@run,check")
+    add("sheared_centres_negative_rebuild.xml", set_centre(S, 0, 4, "-25"), "<Centres> row 1", "negative rebuild")
+    saved_row_families(add, [("cells", W), ("lists", N), ("sheared", S)])
+
+    # Input that was accepted and should not be.
+    add("duplicate_boundary.xml", replace(V, ' <Dynamics', ' <Boundary type="Periodic" lx="7" ly="7" lz="7"/>\n <Dynamics'),
+        "a second <Boundary>")
+    add("duplicate_interaction.xml", replace(V, ' <Neighbourhood', ' <Interaction type="HardSphere" alpha="1"/>\n <Neighbourhood'),
+        "a second <Interaction>")
+    add("duplicate_particles.xml", V.replace("</Ricochet>", re.search(r" <Particles.*?</Particles>\n", V, re.S).group(0) + "</Ricochet>"),
+        "a second <Particles>")
+    add("duplicate_attribute.xml", replace(V, 'alpha="0.9"', 'alpha="0.9" alpha="0.5"'), "alpha", "given twice")
+    add("duplicate_core_attribute.xml", replace(V, 'now="0"', 'now="0" now="5"'), "<Clock>", "'now' is given twice")
+    add("unknown_element.xml", replace(V, "<Outputs>", "<Outputz>").replace("</Outputs>", "</Outputz>"),
+        "unknown element 'Outputz'", "did you mean 'Outputs'")
+    add("unknown_list_item.xml", replace(V, '<Output type="Thermo"', '<Outptu type="Thermo"'), "<Outputs>",
+        "unknown element 'Outptu'")
+    add("unknown_core_attribute.xml", replace(V, 'now="0"', 'now="0" nwo="1"'), "<Clock>", "unknown attribute 'nwo'",
+        "did you mean 'now'")
+    add("unknown_species_attribute.xml", replace(V, 'mass="1"', 'mass="1" charge="2"'), "<Species>", "unknown attribute 'charge'")
+    add("two_roots.xml", V + V[V.index("<Ricochet"):], "a second root element <Ricochet>")
+    add("trailing_element.xml", V + "<junk/>\n", "a second root element <junk>")
+    add("trailing_garbage.xml", V + "garbage\n", "malformed XML")
+    add("unknown_engine.xml", replace(V, 'engine="mt19937_64"', 'engine="pcg64"'), "<Random>", "engine='pcg64'",
+        "mt19937_64 only")
+    add("species_name_latin1.xml", replace(V, 'name="A"', 'name="Caf\u00e9"').encode("latin-1"), "not valid UTF-8")
+    add("dsmc_outside_box.xml", particle_row(D, 3, 2, "-40"), "particle 3", "outside the box")
+    add("library_missing.xml", replace(V, '<Output type="Thermo" block_collisions="0"/>',
+                                       '<Output type="Elsewhere" library="/nonexistent/libelsewhere.so"/>'),
+        "Elsewhere", "/nonexistent/libelsewhere.so")
+
+    # Messages.
+    add("missing_type.xml", replace(V, '<Boundary type="Periodic"', '<Boundary'), "<Boundary>", "missing attribute 'type'")
+    add("box_huge.xml", replace(V, 'lx="6"', 'lx="1e300"'), "CellList", "cells", "far too large", "@run,check")
+    add("value_3mb.xml.gz", gz(replace(V, 'alpha="0.9"', 'alpha="' + "9" * 3000000 + 'x"').encode()), "alpha", "...'", "3000001 characters")
+    add("mass_huge.xml", replace(V, 'mass="1"', 'mass="1e308"'), "the mass 1e+308 of species 0", "too large")
+    add("collisions_2p64.xml", replace(V, 'collisions="0"', 'collisions="18446744073709551615"'), "collisions",
+        "out of range")
+    add("particle_time_minus3.xml", particle_row(V, 1, 8, "-3"), "particles 1 and 15 overlap", "particle 1 is moved",
+        "t = -3", "@run,info,edit")
     return c
 
 

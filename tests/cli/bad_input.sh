@@ -46,7 +46,7 @@ while IFS=$'\t' read -r name rest; do
         rc=0
         timeout 120 "$R" "${args[@]}" >out.txt 2>err.txt || rc=$?
         [ "$rc" -ne 124 ] || fail "$cmd $name: hangs (killed after 120 s)"
-        [ "$rc" -ge 1 ] && [ "$rc" -le 3 ] || { cat err.txt >&2; fail "$cmd $name: exit status $rc, expected 1, 2 or 3"; }
+        [ "$rc" -eq 3 ] || { cat err.txt out.txt >&2; fail "$cmd $name: exit status $rc, expected 3 (bad input file)"; }
         # check reports on stdout (one line per file unless it lists physics problems); the rest on stderr.
         if [ "$cmd" = check ]; then message=$(grep -F "$file" out.txt | head -1); report=out.txt; else message=$(cat err.txt); report=err.txt; fi
         if [ "$cmd" != check ] || [[ "$message" == *"invalid:"* ]]; then
@@ -67,6 +67,53 @@ done <"$C/cases.tsv"
 grep -q "CollisionAngles, CollisionTimes, EnergyLoss, Shear, Thermo" <("$R" info "$C/unknown_output.xml" 2>&1 || true) ||
     fail "unknown output type: the known types are not listed"
 
+# A state naming a plugin library: info and check name it and load nothing (they run no code a state names).
+for cmd in info check; do
+    rc=0; "$R" $cmd "$C/library_missing.xml" >out.txt 2>&1 || rc=$?
+    grep -q "which is not loaded: 'ricochet $cmd' runs no code a state names" out.txt && [ "$rc" -eq 3 ] || fail "$cmd library_missing.xml: status $rc, $(cat out.txt)"
+done
+
+# --- Mistakes on the command line (exit status 2, one line, the option named). -----------------------------
+# expect_usage WHAT EXPECTED -- command...: status 2 and EXPECTED in the one-line message.
+expect_usage() {
+    local what=$1 expected=$2
+    shift 3
+    local rc=0
+    timeout 60 "$@" >out.txt 2>err.txt || rc=$?
+    [ "$rc" -eq 2 ] || { cat err.txt >&2; fail "$what: exit status $rc, expected 2"; }
+    [ "$(wc -l <err.txt)" -eq 1 ] || { cat err.txt >&2; fail "$what: the error is not one line"; }
+    grep -qF -- "$expected" err.txt || fail "$what: the message lacks '$expected': $(cat err.txt)"
+    checked=$((checked + 1))
+}
+expect_usage "run without a state" "give a STATE file" -- "$R" run --collisions 10
+expect_usage "info without a state" "give a STATE file" -- "$R" info
+expect_usage "check without a state" "give a STATE file" -- "$R" check
+expect_usage "check --overlap-tolerance nan" "--overlap-tolerance nan: must be a finite number >= 0" -- "$R" check --overlap-tolerance nan out.xml.gz
+expect_usage "check --overlap-tolerance -1" "--overlap-tolerance -1" -- "$R" check --overlap-tolerance -1 out.xml.gz
+expect_usage "run --add-output Termo" "did you mean 'Thermo'" -- "$R" run out.xml.gz --collisions 10 --add-output Termo -q
+expect_usage "init --add-output Termo" "did you mean 'Thermo'" -- "$R" init --cells 3,3,3 -o init.xml.gz --add-output Termo
+[ ! -e init.xml.gz ] || fail "init --add-output Termo wrote its state"
+
+# /dev/zero (a device without end) and a pipe of zeros: refused at the first piece, naming the file.
+mkfifo zeros.fifo
+for input in /dev/zero zeros.fifo; do
+    [ "$input" = /dev/zero ] || { head -c 100000000 /dev/zero >zeros.fifo 2>/dev/null & }
+    rc=0; start=$(date +%s)
+    timeout 60 "$R" info "$input" >out.txt 2>err.txt || rc=$?
+    [ "$rc" -eq 3 ] && grep -qF "$input: holds a zero byte at offset 0" err.txt || fail "info $input: status $rc, $(cat err.txt)"
+    [ $(( $(date +%s) - start )) -le 5 ] || fail "info $input took more than 5 s"
+done
+wait
+rm -f zeros.fifo
+
+# A saved event refused for not belonging to the state loads again after edit --forget-events, and runs.
+cp "$C/events_partner_million.xml" million.xml
+"$R" edit million.xml -o forgot.xml --forget-events >/dev/null || fail "edit --forget-events on a state with a foreign event"
+grep -q "<Events" forgot.xml && fail "edit --forget-events kept <Events>"
+"$R" run forgot.xml --collisions 100 -o forgot.xml --results forgot.results.xml -q || fail "run after edit --forget-events"
+"$R" check forgot.xml >/dev/null || fail "check after edit --forget-events and a run"
+rm -f million.xml forgot.xml forgot.results.xml
+
 # --- Outputs that cannot be written. -----------------------------------------------------------------------
 # expect_write_failure WHAT NAMED -- command...: non-zero status below 128, one line naming NAMED, no file
 # changed, no temporaries.
@@ -76,6 +123,7 @@ expect_write_failure() {
     checksums >sums.before
     local rc=0
     timeout 120 "$@" >out.txt 2>err.txt || rc=$?
+    last_rc=$rc
     [ "$rc" -ge 1 ] && [ "$rc" -le 3 ] || { cat err.txt >&2; fail "$what: exit status $rc, expected 1, 2 or 3"; }
     [ "$(wc -l <err.txt)" -eq 1 ] || { cat err.txt >&2; fail "$what: the error is not one line"; }
     grep -qF -- "$named" err.txt || fail "$what: the message does not name $named: $(cat err.txt)"
@@ -108,6 +156,7 @@ grep -q "positive" err.txt || fail "edit --density -1: the cause is not given: $
 if [ -c /dev/full ]; then
     expect_write_failure "run --summary /dev/full" "/dev/full" -- "$R" run good.xml.gz --collisions 100 --summary /dev/full -q
     grep -q "No space left on device" err.txt || fail "--summary /dev/full: the cause is not given: $(cat err.txt)"
+    [ "$last_rc" -eq 1 ] || fail "--summary /dev/full: exit status $last_rc, expected 1 (the command failed)"
     # Results and summary are written together: good.results.xml (checked above) kept its old content.
     expect_write_failure "run -o /dev/full" "/dev/full" -- "$R" run good.xml.gz --collisions 100 -o /dev/full -q
     expect_write_failure "run --results /dev/full" "/dev/full" -- "$R" run good.xml.gz --collisions 100 --results /dev/full -q

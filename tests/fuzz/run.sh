@@ -24,7 +24,8 @@ mkdir -p "$BUILD"
 cmake -S "$SRC/tests/fuzz" -B "$BUILD" -DCMAKE_CXX_COMPILER="$CXX_FUZZ" -DCMAKE_BUILD_TYPE=None >/dev/null
 cmake --build "$BUILD" -j"$JOBS" >"$BUILD/build.log" 2>&1 || { tail -30 "$BUILD/build.log"; exit 1; }
 
-# Seeds: a state of each kind (new, run, sheared, DSMC, mixture), the examples' inputs, the bad-input corpus.
+# Seeds: a state of each kind (new, run, sheared, DSMC, mixture; with the saved rows of every neighbourhood),
+# the examples' inputs, the bad-input corpus (its gen_* files: every event kind and neighbourhood row broken).
 SEEDS=$BUILD/seeds
 CORPUS=$BUILD/corpus
 rm -rf "$SEEDS"
@@ -36,6 +37,13 @@ mkdir -p "$SEEDS" "$CORPUS" "$BUILD/findings"
 "$R" init --dsmc --samples 40 --density 0.9 --alpha 0.4 --shear-rate 1 -o "$SEEDS/dsmc.xml" >/dev/null
 "$R" run "$SEEDS/dsmc.xml" --collisions 100 -o "$SEEDS/dsmc_running.xml" --results "$SEEDS/r.results" -q
 "$R" init --cells 3,3,3 --species A:1:1:0.5,B:2:1.2:0.5 --density 0.4 -o "$SEEDS/mixture.xml" >/dev/null
+# Saved events and neighbourhood rows of every neighbourhood that saves them (<Cells>, <Centres>), sheared too.
+"$R" init --cells 3,3,3 --density 0.9 --seed 4 -o "$SEEDS/lists.xml" >/dev/null
+"$R" run "$SEEDS/lists.xml" --collisions 300 -o "$SEEDS/lists_running.xml" --results "$SEEDS/r.results" -q
+"$R" init --cells 3,3,3 --density 0.8 --alpha 0.9 --shear-rate 1 --neighbourhood ShearedNeighbourList -o "$SEEDS/sheared_lists.xml" >/dev/null
+"$R" run "$SEEDS/sheared_lists.xml" --collisions 300 -o "$SEEDS/sheared_lists_running.xml" --results "$SEEDS/r.results" -q
+"$R" init --cells 6,3,3 --density 0.5 --alpha 0.9 --shear-rate 1 --neighbourhood CellList:stencils=true -o "$SEEDS/stencils.xml" >/dev/null
+"$R" run "$SEEDS/stencils.xml" --collisions 300 -o "$SEEDS/stencils_running.xml" --results "$SEEDS/r.results" -q
 rm -f "$SEEDS"/r.results*
 find "$SRC/examples" -name '*.xml' -o -name '*.xml.gz' | head -20 | while read -r f; do cp "$f" "$SEEDS/example_$(basename "$f")"; done
 cp "$SRC"/tests/bad_input/*.xml "$SRC"/tests/bad_input/*.xml.gz "$SEEDS/"

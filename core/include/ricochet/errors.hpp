@@ -10,6 +10,20 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+/// A mistake on the command line found only when a value is used (e.g. an unknown plugin type in --add-output):
+/// exit status 2, as for a bad option, but handled wherever bad input is.
+class UsageError : public InputError {
+public:
+    using InputError::InputError;
+};
+
+/// A file that could not be written (a full disk, an I/O error): the command failed (exit status 1), the old
+/// file is untouched; handled wherever bad input is (a run saves its state as for a failure).
+class WriteError : public InputError {
+public:
+    using InputError::InputError;
+};
+
 /// A simulation that cannot go on (e.g. inelastic collapse): the state is still consistent and can be saved.
 class RunError : public std::runtime_error {
 public:

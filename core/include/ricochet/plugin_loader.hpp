@@ -22,6 +22,9 @@ const std::vector<LoadedLibrary>& loadedPluginLibraries();
 /// Whether a state file's `library` attributes are loaded automatically when the plugin they name is not
 /// registered (on unless the user says otherwise: loading a library runs its code).
 void setAutoLoadRecordedLibraries(bool enabled);
+/// Never loads a library a state names (commands that only read a state, such as `info` and `check`, run no code
+/// from it): a plugin type from such a library is refused with a message naming the library and --load-plugin.
+void refuseRecordedLibraries(const std::string& command);
 
 /// Called when a state names a plugin `type` that is not registered (`where`: the element, for messages). If the element records the
 /// library it came from (`library="..."`), loads it when allowed and possible, otherwise throws an

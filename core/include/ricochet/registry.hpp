@@ -54,7 +54,7 @@ public:
     const Entry& get(const std::string& type, const std::string& kind, const std::string& where) const {
         if (const Entry* e = find(type)) return *e;
         std::vector<std::string> known = names();
-        std::string message = where + ": unknown " + kind + " type '" + type + "'; known: " + join(known, ", ");
+        std::string message = where + ": unknown " + kind + " type " + echoed(type) + "; known: " + join(known, ", ");
         if (!known.empty()) message += " (did you mean '" + nearest(type, known) + "'?)";
         throw InputError(message);
     }

@@ -7,6 +7,8 @@ namespace ricochet {
 
 /// Shortest text that reads back to the same double bit for bit (round-trip, "%.17g" at most).
 std::string formatDouble(double x);
+/// 'text' in quotes for a message, cut to 80 characters with an ellipsis (and its length) if longer.
+std::string echoed(std::string_view text);
 /// Parses a whole string as a double; throws InputError naming `what` on failure.
 double parseDouble(std::string_view text, const std::string& what);
 long long parseInteger(std::string_view text, const std::string& what);
