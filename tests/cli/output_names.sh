@@ -11,7 +11,7 @@ cd "$T"
 source "$2/tests/support/cli_lib.sh"
 
 "$R" init --cells 3,3,3 --density 0.5 --seed 2 -o start.xml >/dev/null
-refused "a second Thermo without a name" "'Thermo'" '<Output type="Thermo">' "name 'Thermo'" "name=" -- \
+REFUSED_STATUS=2 refused "a second Thermo without a name" "'Thermo'" '<Output type="Thermo">' "name 'Thermo'" "name=" -- \
     "$R" run start.xml --collisions 100 --add-output Thermo -o never.xml -q
 [ ! -e never.xml ] && [ ! -e never.results.xml ] || fail "a refused run wrote files"
 

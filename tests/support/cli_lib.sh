@@ -9,7 +9,8 @@ refused() {
     while [ "$1" != "--" ]; do words+=("$1"); shift; done
     shift
     "$@" >out.txt 2>err.txt || got=$?
-    [ "$got" -eq 3 ] || { cat out.txt err.txt >&2; fail "$what: exit status $got, expected 3"; }
+    local status=${REFUSED_STATUS:-3}  # 3, a bad input file; REFUSED_STATUS=2 for a mistake on the command line
+    [ "$got" -eq "$status" ] || { cat out.txt err.txt >&2; fail "$what: exit status $got, expected $status"; }
     [ "$(wc -l <err.txt)" -eq 1 ] || { cat err.txt >&2; fail "$what: not a one-line error"; }
     for w in "${words[@]}"; do grep -qF -- "$w" err.txt || { cat err.txt >&2; fail "$what: the message does not name '$w'"; }; done
 }
