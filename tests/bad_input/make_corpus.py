@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""Writes the bad-input corpus: small broken state files made from three good ones (valid.xml, a new state;
+"""Writes the bad-input corpus: small broken state files made from five good ones (valid.xml, a new state;
 valid_running.xml, a state written after a run, with <Events> and <Cells>; valid_lists.xml, a NeighbourList
-state after a run, with <Centres>), and cases.tsv, which says for each
-file what the one-line error must name. Deterministic (gzip without time stamp), so the committed files are
+state after a run, with <Centres>; valid_sheared.xml, a ShearedNeighbourList state after a run, with its
+<Centres>; valid_dsmc.xml, DSMC velocity samples), and cases.tsv, which says for each file the exit status
+and what the one-line error must name. The gen_* files are generated families of the saved rows (every
+event kind, every neighbourhood's rows: saved_row_families). Deterministic (gzip without time stamp), so the committed files are
 exactly what this script writes:
 
     python3 tests/bad_input/make_corpus.py            # rewrite the corpus in tests/bad_input/
@@ -19,6 +21,7 @@ import re
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+BAD_INPUT = 3  # the exit status of a bad input file (doc/commands.md), for every command that refuses one
 
 
 def gz(data: bytes) -> bytes:
@@ -305,11 +308,11 @@ def main():
     if "--out" in args:
         out = args[args.index("--out") + 1]
         os.makedirs(out, exist_ok=True)
-    table = ["# file\tsubstrings the one-line error must contain (besides the file name), tab-separated;"
+    table = ["# file\texit status\tsubstrings the one-line error must contain (besides the file name), tab-separated;"
              " @COMMANDS: only these must fail (default: run,info,check,edit)"]
     stale = []
     for name, data, expect in cases():
-        table.append("\t".join([name] + expect))
+        table.append("\t".join([name, str(BAD_INPUT)] + expect))
         path = os.path.join(out, name)
         if check:
             if not os.path.exists(path) or open(path, "rb").read() != data: stale.append(name)

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Bad input never costs data: every file of the corpus tests/bad_input/ (see cases.tsv there) makes `run`,
-# `info`, `check` and `edit` fail with a non-zero status below 128 (no crash, no hang) and one line that
+# `info`, `check` and `edit` fail with the status cases.tsv gives (3; no crash, no hang) and one line that
 # names the file and what is wrong, and leaves every existing file untouched (checksums before and after).
+# Then mistakes on the command line (status 2), inputs without end (/dev/zero, a pipe), plugin libraries
+# named by a state under `info` and `check`, and `edit --forget-events` on a state whose saved rows are refused.
 # Then outputs that cannot be written: a folder that does not exist, a directory, a full disk (/dev/full;
 # a 64 KiB tmpfs where an unprivileged mount namespace allows it).
 # Usage: bad_input.sh <ricochet binary> <source dir>
@@ -24,7 +26,7 @@ python3 "$C/make_corpus.py" --check
 "$R" run out.xml.gz --collisions 500 -o out.xml.gz --results out.results.xml --summary out.json -q
 mkdir in
 checked=0
-while IFS=$'\t' read -r name rest; do
+while IFS=$'\t' read -r name status rest; do
     [[ -z "$name" || "$name" == \#* ]] && continue
     IFS=$'\t' read -r -a expect <<<"$rest"
     commands="run,info,check,edit"
@@ -46,7 +48,7 @@ while IFS=$'\t' read -r name rest; do
         rc=0
         timeout 120 "$R" "${args[@]}" >out.txt 2>err.txt || rc=$?
         [ "$rc" -ne 124 ] || fail "$cmd $name: hangs (killed after 120 s)"
-        [ "$rc" -eq 3 ] || { cat err.txt out.txt >&2; fail "$cmd $name: exit status $rc, expected 3 (bad input file)"; }
+        [ "$rc" -eq "$status" ] || { cat err.txt out.txt >&2; fail "$cmd $name: exit status $rc, expected $status"; }
         # check reports on stdout (one line per file unless it lists physics problems); the rest on stderr.
         if [ "$cmd" = check ]; then message=$(grep -F "$file" out.txt | head -1); report=out.txt; else message=$(cat err.txt); report=err.txt; fi
         if [ "$cmd" != check ] || [[ "$message" == *"invalid:"* ]]; then
