@@ -49,9 +49,9 @@ inline std::optional<int> parseOptions(const std::string& command, const std::st
         }
         po::notify(vm);
     } catch (const po::required_option& e) {
-        // The positional input is a hidden option: its name means nothing to the user.
+        // The positional argument is a hidden option: its name means nothing to the user.
         std::string what = e.what();
-        if (e.get_option_name() == "--input") {
+        if (positional.max_total_count() > 0 && e.get_option_name() == "--" + positional.name_for_position(0)) {
             std::string file = synopsis.substr(0, synopsis.find_first_of(" |\n"));
             while (!file.empty() && file.back() == '.') file.pop_back();
             what = "give a " + file + " file (ricochet " + command + " " + synopsis.substr(0, synopsis.find('\n')) + ")";
