@@ -15,7 +15,7 @@ std::vector<Overlap> findOverlaps(const System& sys, double tolerance, std::size
     const Vec3 L = sys.boundary->length();
     const double reach = sys.maxDiameter();
     int cells[3];
-    for (int a = 0; a < 3; ++a) cells[a] = std::max(1, std::min(int(L[a] / reach), 1 << 10));
+    for (int a = 0; a < 3; ++a) cells[a] = std::max(1, int(std::min(L[a] / reach, double(1 << 10))));  // (no int overflow)
     // No more cells than twice the particles (a sparse box): wider cells only mean more pairs tried.
     auto cellCount = [&] { return std::size_t(cells[0]) * std::size_t(cells[1]) * std::size_t(cells[2]); };
     while (cellCount() > 2 * n) *std::max_element(cells, cells + 3) /= 2;
