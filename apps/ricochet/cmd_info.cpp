@@ -2,6 +2,7 @@
 #include "commands.hpp"
 #include "options.hpp"
 
+#include "ricochet/plugin_loader.hpp"
 #include "ricochet/registry.hpp"
 #include "ricochet/state_file.hpp"
 #include "ricochet/text_util.hpp"
@@ -33,6 +34,7 @@ int info(const std::vector<std::string>& args) {
     po::variables_map vm;
     if (auto status = parseOptions("info", "STATE", options, positional, args, vm)) return *status;
     const std::string path = vm["input"].as<std::string>();
+    leaveOutUnloadedPlugins(true);  // described by the library they need, not loaded (info runs no code a state names)
     auto sys = loadState(path);
 
     const Vec3 L = sys->boundary->length();
@@ -59,6 +61,10 @@ int info(const std::vector<std::string>& args) {
     std::printf("  neighbourhood  %s\n", describePlugin(*sys->neighbourhood).c_str());
     for (const auto& e : sys->systemEvents) std::printf("  system event   %s\n", describePlugin(*e).c_str());
     for (const auto& o : sys->outputs) std::printf("  output         %s\n", describePlugin(*o).c_str());
+    for (const auto& p : unloadedPlugins())
+        std::printf("  %-14s %s: needs the plugin library %s (not loaded: info runs no code a state names; "
+                    "--load-plugin %s describes it)\n", p.kind == "Output" ? "output" : "system event", p.type.c_str(),
+                    p.library.c_str(), p.library.c_str());
     std::printf("  random         mt19937_64, seed %llu\n", (unsigned long long)sys->seed);
     std::printf("  events         %s\n", sys->pendingEvents.empty()
                                              ? "none saved: they are predicted when the run starts"

@@ -99,6 +99,25 @@ void refuseRecordedLibraries(const std::string& command) {
     gReadOnlyCommand = command;
 }
 
+namespace {
+bool gLeaveOut = false;
+std::vector<UnloadedPlugin>& unloaded() {
+    static std::vector<UnloadedPlugin> plugins;
+    return plugins;
+}
+}  // namespace
+
+void leaveOutUnloadedPlugins(bool on) { gLeaveOut = on; }
+
+bool leftOut(const std::string& kind, const std::string& type, const ptree& element) {
+    const auto library = element.get_optional<std::string>("<xmlattr>.library");
+    if (!gLeaveOut || gReadOnlyCommand.empty() || !library) return false;
+    unloaded().push_back({kind, type, *library});
+    return true;
+}
+
+const std::vector<UnloadedPlugin>& unloadedPlugins() { return unloaded(); }
+
 void provideRecordedPlugin(const std::string& type, const ptree& element, const std::string& where) {
     const auto library = element.get_optional<std::string>("<xmlattr>.library");
     if (!library) return;

@@ -621,6 +621,14 @@ void addOutput(System& system, const ptree& element, const std::string& where) {
     system.outputs.push_back(withSectionName(std::move(output), name));
 }
 
+/// An output or system event from a library a describing command does not load (leaveOutUnloadedPlugins).
+bool unregisteredLeftOut(const std::string& kind, const ptree& element) {
+    const std::string type = element.get<std::string>("<xmlattr>.type", "");
+    const bool registered = kind == "Output" ? bool(Registry<Output>::instance().find(type))
+                                             : bool(Registry<SystemEvent>::instance().find(type));
+    return !registered && leftOut(kind, type, element);
+}
+
 }  // namespace
 
 void addPluginFromTree(System& system, const std::string& kind, const ptree& element, const std::string& where) {
@@ -628,6 +636,7 @@ void addPluginFromTree(System& system, const std::string& kind, const ptree& ele
     else if (kind == "Boundary") system.boundary = makePlugin<Boundary>(system, kind, element, where);
     else if (kind == "Interaction") system.interaction = makePlugin<Interaction>(system, kind, element, where);
     else if (kind == "Neighbourhood") system.neighbourhood = makePlugin<Neighbourhood>(system, kind, element, where);
+    else if ((kind == "SystemEvent" || kind == "Output") && unregisteredLeftOut(kind, element)) return;
     else if (kind == "SystemEvent") system.systemEvents.push_back(makePlugin<SystemEvent>(system, kind, element, where));
     else if (kind == "Output") addOutput(system, element, where);
     else throw InputError(where + ": unknown plugin kind '" + kind + "'");

@@ -69,11 +69,14 @@ done <"$C/cases.tsv"
 grep -q "CollisionAngles, CollisionTimes, EnergyLoss, Shear, Thermo" <("$R" info "$C/unknown_output.xml" 2>&1 || true) ||
     fail "unknown output type: the known types are not listed"
 
-# A state naming a plugin library: info and check name it and load nothing (they run no code a state names).
-for cmd in info check; do
-    rc=0; "$R" $cmd "$C/library_missing.xml" >out.txt 2>&1 || rc=$?
-    grep -q "which is not loaded: 'ricochet $cmd' runs no code a state names" out.txt && [ "$rc" -eq 3 ] || fail "$cmd library_missing.xml: status $rc, $(cat out.txt)"
-done
+# A state naming a plugin library: info and check name it and load nothing (they run no code a state names);
+# info describes the rest, check cannot check the plugin and says so.
+rc=0; "$R" check "$C/library_missing.xml" >out.txt 2>&1 || rc=$?
+grep -q "which is not loaded: 'ricochet check' runs no code a state names" out.txt && [ "$rc" -eq 3 ] ||
+    fail "check library_missing.xml: status $rc, $(cat out.txt)"
+rc=0; "$R" info "$C/library_missing.xml" >out.txt 2>&1 || rc=$?
+grep -q "output         Elsewhere: needs the plugin library /nonexistent/libelsewhere.so (not loaded" out.txt && [ "$rc" -eq 0 ] ||
+    fail "info library_missing.xml: status $rc, $(cat out.txt)"
 
 # --- Mistakes on the command line (exit status 2, one line, the option named). -----------------------------
 # expect_usage WHAT EXPECTED -- command...: status 2 and EXPECTED in the one-line message.

@@ -117,8 +117,12 @@ grep -q 'bins="40"' end.xml || fail "the saved state lost the plugin's parameter
 expect 0 "continuing a state that names a loaded library" -- "$R" run end.xml --collisions 2000 -o again.xml -q
 says "loading plugin library $LIB" "automatic loading"
 # info and check read a state without running code it names: they name the library instead of loading it.
-expect 3 "info on such a state" -- "$R" info end.xml
-says "$LIB, which is not loaded: 'ricochet info' runs no code a state names" "info on a state naming a library"
+expect 0 "info on such a state" -- "$R" info end.xml
+grep -q "output         PairSeparation: needs the plugin library $LIB (not loaded" out.txt ||
+    fail "info does not name the library the plugin needs: $(cat out.txt)"
+expect 3 "check on such a state" -- "$R" check end.xml
+grep -q "$LIB, which is not loaded: 'ricochet check' runs no code a state names" out.txt ||
+    fail "check does not name the library the plugin needs: $(cat out.txt)"
 expect 0 "info on such a state, the library given" -- "$R" info end.xml --load-plugin "$LIB"
 grep -q "PairSeparation (bins=40.* from $LIB" out.txt || fail "info does not show the plugin and its library: $(cat out.txt)"
 expect 0 "the built program (not the installed one) loads it too" -- "$built_ricochet" run end.xml --collisions 100 -q

@@ -26,6 +26,19 @@ void setAutoLoadRecordedLibraries(bool enabled);
 /// from it): a plugin type from such a library is refused with a message naming the library and --load-plugin.
 void refuseRecordedLibraries(const std::string& command);
 
+/// An output or system event a state names from a library that was not loaded (refuseRecordedLibraries):
+/// a description can leave it out and say what it needs.
+struct UnloadedPlugin {
+    std::string kind, type, library;
+};
+/// With `on` (after refuseRecordedLibraries), such outputs and system events are left out of the state and
+/// listed here instead of refused; the plugins a run cannot do without (boundary, dynamics, ...) still are.
+void leaveOutUnloadedPlugins(bool on);
+/// Whether `element` (an output or system event) is to be left out: its type is not registered, it names its
+/// library, and leaving out is on. Notes it in unloadedPlugins().
+bool leftOut(const std::string& kind, const std::string& type, const ptree& element);
+const std::vector<UnloadedPlugin>& unloadedPlugins();
+
 /// Called when a state names a plugin `type` that is not registered (`where`: the element, for messages). If the element records the
 /// library it came from (`library="..."`), loads it when allowed and possible, otherwise throws an
 /// InputError naming that library. Without a record it does nothing (the caller reports an unknown type).
