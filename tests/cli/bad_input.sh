@@ -64,7 +64,7 @@ while IFS=$'\t' read -r name status rest; do
         checked=$((checked + 1))
     done
 done <"$C/cases.tsv"
-[ "$checked" -gt 150 ] || fail "only $checked command/file pairs checked: is cases.tsv complete?"
+[ "$checked" -ge 490 ] || fail "only $checked command/file pairs checked: is cases.tsv complete?"
 # The unknown type's message lists every known one.
 grep -q "CollisionAngles, CollisionTimes, EnergyLoss, Shear, Thermo" <("$R" info "$C/unknown_output.xml" 2>&1 || true) ||
     fail "unknown output type: the known types are not listed"
