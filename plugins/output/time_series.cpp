@@ -2,14 +2,17 @@
 // collisions (or `every_time` of simulated time): what a researcher looks at first (T(t)), and the series the
 // stationarity judgement of Thermo and Shear works from (the same FlowStatistics, so the same numbers).
 // The header line is read as it stands by np.genfromtxt(names=True, delimiter=",") and pandas.read_csv.
-// A continued run appends its rows to an existing file (the header is written once).
+// A continued run appends its rows to the file (the header is written once); a run that starts the output
+// afresh writes a new file (an existing one is replaced only with `run --force`).
 #include "flow_statistics.hpp"
 
 #include "ricochet/errors.hpp"
 #include "ricochet/registry.hpp"
 #include "ricochet/results.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 
 namespace ricochet {
 
@@ -40,6 +43,10 @@ public:
     unsigned hooks() const override { return Collisions | Prefetches | (everyTime_ > 0 ? Samples : 0u); }
     void prefetch(std::uint32_t i) const override { flow_.prefetch(i); }
     double sampleInterval() const override { return everyTime_ > 0 ? everyTime_ : INFINITY; }
+    std::vector<OutputFile> plannedFiles(bool continuing) override {
+        append_ = continuing;
+        return {{file_, continuing}};
+    }
 
     void onRunStart(double now, const RunInfo&) override {
         const std::uint64_t block = everyTime_ > 0 ? UINT64_MAX
@@ -69,8 +76,8 @@ public:
 private:
     void open() {
         close();
-        out_ = std::fopen(file_.c_str(), "a");
-        if (!out_) throw RunError("TimeSeries: cannot open " + file_ + " for writing");
+        out_ = std::fopen(file_.c_str(), append_ ? "a" : "w");
+        if (!out_) throw WriteError("TimeSeries: cannot open " + file_ + " for writing (" + std::strerror(errno) + ")");
         if (std::ftell(out_) == 0)
             std::fputs("time,collisions,duration,temperature,pressure,P_xx,P_yy,P_zz,P_xy,P_xz,P_yz,dissipation_rate,"
                        "mean_free_time\n", out_);
@@ -79,7 +86,7 @@ private:
     void close() {
         if (out_ && std::fclose(out_) != 0) {
             out_ = nullptr;
-            throw RunError("TimeSeries: write to " + file_ + " failed");
+            throw WriteError("TimeSeries: write to " + file_ + " failed");
         }
         out_ = nullptr;
     }
@@ -96,7 +103,7 @@ private:
                          P.trace() / 3, P(0, 0), P(1, 1), P(2, 2), P(0, 1), P(0, 2), P(1, 2), a.dissipationRate,
                          a.meanFreeTime);
         }
-        if (std::fflush(out_) != 0) throw RunError("TimeSeries: write to " + file_ + " failed");
+        if (std::fflush(out_) != 0) throw WriteError("TimeSeries: write to " + file_ + " failed");
     }
 
     const System& sys_;
@@ -105,6 +112,7 @@ private:
     double everyTime_;
     FlowStatistics flow_;
     std::FILE* out_ = nullptr;
+    bool append_ = false;
     std::size_t written_ = 0;
 };
 
