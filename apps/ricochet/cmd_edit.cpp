@@ -20,6 +20,9 @@ namespace ricochet::cli {
 namespace {
 
 const std::vector<std::string> kSingleKinds{"Boundary", "Dynamics", "Interaction", "Neighbourhood"};
+/// Sliding images within this fraction of a diameter of lining up count as lined up (--shear-rate 0): a run
+/// stopped at the time they do gets there to round-off.
+constexpr double kLinedUp = 1e-8;
 const std::vector<std::string> kListKinds{"Output", "SystemEvent"};
 
 std::string listElement(const std::string& kind) { return kind == "Output" ? "Outputs" : "SystemEvents"; }
@@ -125,17 +128,23 @@ void applySet(ptree& root, const std::string& assignment) {
     element.put("<xmlattr>." + parameter, value);
 }
 
-void applyAdd(ptree& root, const std::string& spec, const System& before) {
-    const std::string type = spec.substr(0, spec.find(':'));
-    const std::string kind = kindOfType(type);
+/// The element of a plugin given as TYPE[:name=value,...].
+ptree elementOfSpec(const std::string& spec, const std::string& option) {
     ptree element;
-    element.put("<xmlattr>.type", type);
+    element.put("<xmlattr>.type", spec.substr(0, spec.find(':')));
     if (auto colon = spec.find(':'); colon != std::string::npos && colon + 1 < spec.size())
         for (const auto& item : split(spec.substr(colon + 1), ',')) {
             auto eq = item.find('=');
-            if (eq == std::string::npos || eq == 0) throw InputError("--add-plugin '" + spec + "': expected TYPE:name=value,...");
+            if (eq == std::string::npos || eq == 0) throw InputError(option + " '" + spec + "': expected TYPE:name=value,...");
             element.put("<xmlattr>." + item.substr(0, eq), item.substr(eq + 1));
         }
+    return element;
+}
+
+void applyAdd(ptree& root, const std::string& spec, const System& before) {
+    const std::string type = spec.substr(0, spec.find(':'));
+    const std::string kind = kindOfType(type);
+    ptree element = elementOfSpec(spec, "--add-plugin");
     if (kind == "Boundary") {  // a new boundary keeps the box unless told otherwise
         const Vec3 L = before.boundary->length();
         for (int a = 0; a < 3; ++a) {
@@ -172,6 +181,158 @@ void applyRemove(ptree& root, const std::string& type) {
     throw InputError("--remove-plugin " + type + ": the state has no output or system event of that type or name");
 }
 
+// --- Shear ---------------------------------------------------------------------------------------------
+
+std::string typeOf(const ptree& element) { return element.get<std::string>("<xmlattr>.type", ""); }
+
+/// The outputs that go with (un)sheared flow, as init chooses them: Shear under shear, Thermo without.
+/// Each output of the other type becomes one of this type with the same name and block length, unless the
+/// state has this type already (then the other is dropped). Returns what changed, for the report.
+std::string switchFlowOutputs(ptree& root, bool sheared) {
+    const std::string want = sheared ? "Shear" : "Thermo", other = sheared ? "Thermo" : "Shear";
+    ptree& list = root.get_child("Outputs");
+    bool has = false;
+    for (const auto& [name, item] : list)
+        if (name == "Output" && typeOf(item) == want) has = true;
+    std::string changed;
+    for (auto it = list.begin(); it != list.end();) {
+        if (it->first != "Output" || typeOf(it->second) != other) {
+            ++it;
+            continue;
+        }
+        if (has) {
+            it = list.erase(it);
+            changed = "Output " + other + " removed (the state has " + want + ")";
+            continue;
+        }
+        ptree replacement;
+        replacement.put("<xmlattr>.type", want);
+        for (const char* kept : {"name", "block_collisions"})
+            if (auto value = it->second.get_optional<std::string>(std::string("<xmlattr>.") + kept))
+                replacement.put(std::string("<xmlattr>.") + kept, *value);
+        it->second = replacement;
+        has = true;
+        changed = "Output " + other + " -> " + want;
+        ++it;
+    }
+    return changed;
+}
+
+/// --shear-rate G: everything that goes with shear, switched together as init chooses it. Velocity samples
+/// (DSMC) take the rate in their dynamics; trajectories take a LeesEdwards box and SLLOD dynamics (G > 0) or a
+/// Periodic box and Newtonian dynamics (G = 0), and between the two the neighbourhood init would choose. The
+/// offset and the velocities are made continuous afterwards (keepImagesAtNow, shiftStreamingProfile).
+std::vector<std::string> applyShearRate(ptree& root, double rate, const System& before) {
+    if (!(rate >= 0) || !std::isfinite(rate)) throw InputError("--shear-rate " + formatDouble(rate) + ": must be finite and >= 0");
+    std::vector<std::string> changed;
+    auto replace = [&](const std::string& kind, ptree element) {
+        ptree& current = root.get_child(kind);
+        const std::string from = typeOf(current), to = typeOf(element);
+        current = std::move(element);
+        if (from != to) changed.push_back(kind + " " + from + " -> " + to);
+    };
+    if (!before.dynamics->streams()) {
+        ptree& dynamics = root.get_child("Dynamics");
+        const PluginSchema* schema = schemaOf("Dynamics", typeOf(dynamics));
+        if (!schema || !schema->find("shear_rate"))
+            throw InputError("--shear-rate: the dynamics " + typeOf(dynamics) + " has no shear rate");
+        dynamics.put("<xmlattr>.shear_rate", formatDouble(rate));
+    } else {
+        const Vec3 L = before.boundary->length();
+        const double oldRate = before.boundary->slidingVelocity() / L.y();
+        if (rate == 0 && oldRate != 0) {
+            // A periodic box is continuous with the sliding images only where they line up again.
+            const double offset = before.boundary->offset(before.now), Lx = L.x();
+            if (std::min(offset, Lx - offset) > kLinedUp * before.maxDiameter())
+                throw InputError("--shear-rate 0: the Lees-Edwards images are displaced by " + formatDouble(offset) +
+                                 " at t = " + formatDouble(before.simTime()) +
+                                 "; a periodic box would move them and change every pair across the y faces. They line up at t = " +
+                                 formatDouble(before.simTime() + (Lx - offset) / before.boundary->slidingVelocity()) +
+                                 ": run to there ('ricochet run STATE --time T -o OUT') and edit that state");
+        }
+        ptree boundary;
+        boundary.put("<xmlattr>.type", rate > 0 ? "LeesEdwards" : "Periodic");
+        if (rate > 0 && typeOf(root.get_child("Boundary")) == "LeesEdwards") boundary = root.get_child("Boundary");
+        for (int a = 0; a < 3; ++a) boundary.put(std::string("<xmlattr>.l") + "xyz"[a], formatDouble(L[a]));
+        if (rate > 0) boundary.put("<xmlattr>.shear_rate", formatDouble(rate));
+        replace("Boundary", boundary);
+        ptree dynamics;
+        dynamics.put("<xmlattr>.type", rate > 0 ? "SLLOD" : "Newtonian");
+        if (typeOf(root.get_child("Dynamics")) != typeOf(dynamics)) replace("Dynamics", dynamics);
+        if ((oldRate > 0) != (rate > 0)) {
+            const std::string spec = chooseNeighbourhood(before.numberDensity(), rate, L, before.maxDiameter());
+            ptree& current = root.get_child("Neighbourhood");
+            const ptree chosen = elementOfSpec(spec, "--shear-rate");
+            bool same = typeOf(current) == typeOf(chosen);  // and every parameter, defaults included
+            if (const PluginSchema* schema = schemaOf("Neighbourhood", typeOf(chosen)); same && schema)
+                for (const ParamSpec& p : schema->params())
+                    same = same && current.get<std::string>("<xmlattr>." + p.name, p.defaultValue) ==
+                                       chosen.get<std::string>("<xmlattr>." + p.name, p.defaultValue);
+            if (!same) {
+                changed.push_back("Neighbourhood " + typeOf(current) + " -> " + spec);
+                current = chosen;
+            }
+        }
+    }
+    if (std::string outputs = switchFlowOutputs(root, rate > 0); !outputs.empty()) changed.push_back(outputs);
+    return changed;
+}
+
+/// Moves every stored time by -shift, as the scheduler's rebasing does: the particles', the clock's and
+/// every plugin's.
+void rebaseClock(System& sys, double shift) {
+    for (auto& p : sys.particles) p.t -= shift;
+    sys.timeOrigin += shift;
+    sys.now -= shift;
+    sys.boundary->onRebase(shift);
+    sys.dynamics->onRebase(shift);
+    sys.interaction->onRebase(shift);
+    sys.neighbourhood->onRebase(shift);
+    for (auto& e : sys.systemEvents) e->onRebase(shift);
+    for (auto& o : sys.outputs) o->onRebase(shift);
+}
+
+/// A change of the sliding velocity keeps the images where they are now: the clock is rebased so that now is
+/// local time 0, where the boundary's offset is the saved one, and that is set to the offset the images had.
+/// (Keeping the offset at the time origin instead made them jump by the change of rate times the time since.)
+void keepImagesAtNow(System& sys, double offsetNow) {
+    rebaseClock(sys, sys.now);
+    ptree element;
+    element.put("<xmlattr>.type", sys.boundary->type());
+    for (const auto& [name, value] : sys.boundary->parameters()) element.put("<xmlattr>." + name, value);
+    element.put("<xmlattr>.offset", formatDouble(offsetNow));
+    addPluginFromTree(sys, "Boundary", element, "edit: ");
+}
+
+/// The lab velocities carry the streaming flow of the boundary's rate, gamma (y - L_y/2) along x: a new rate
+/// changes the flow and keeps the peculiar velocities (and so the temperature and every peculiar moment).
+/// Particles are at now.
+void shiftStreamingProfile(System& sys, double oldRate, double newRate) {
+    const double Ly = sys.boundary->length().y();
+    for (auto& p : sys.particles) p.v.x() += (newRate - oldRate) * (p.r.y() - 0.5 * Ly);
+}
+
+/// Scales velocities that are peculiar (the streaming flow taken off, particles at now) to temperature T.
+/// Velocities so small or large that their squares leave the range of doubles are first brought to order
+/// one, so that they can be rescaled.
+void rescaleTemperature(System& sys, double T) {
+    auto temperature = [&sys] {
+        double twiceKinetic = 0;
+        for (const auto& p : sys.particles) twiceKinetic += sys.species[p.species].mass * p.v.squaredNorm();
+        return twiceKinetic / (3.0 * double(sys.size()));
+    };
+    double current = temperature();
+    if (!(current > 1e-200 && current < 1e200)) {
+        double largest = 0;
+        for (const auto& p : sys.particles) largest = std::max(largest, p.v.cwiseAbs().maxCoeff());
+        if (largest > 0)
+            for (auto& p : sys.particles) p.v /= largest;
+        current = temperature();
+    }
+    if (!(current > 0)) throw InputError("--rescale-temperature: every peculiar velocity is zero, so there is nothing to rescale");
+    for (auto& p : sys.particles) p.v *= std::sqrt(T / current);
+}
+
 void scaleDensity(System& sys, double density) {
     if (!(density > 0)) throw InputError("--density " + formatDouble(density) + ": must be positive");
     const double factor = std::cbrt(sys.numberDensity() / density);
@@ -193,8 +354,8 @@ void scaleDensity(System& sys, double density) {
 /// Whether --reset-statistics is the only edit asked for.
 bool onlyResetsStatistics(const po::variables_map& vm) {
     if (!vm.count("reset-statistics")) return false;
-    for (const char* edit : {"set", "add-plugin", "remove-plugin", "rescale-temperature", "zero-momentum", "density", "seed",
-                             "reset-time"})
+    for (const char* edit : {"set", "add-plugin", "remove-plugin", "shear-rate", "rescale-temperature", "zero-momentum", "density",
+                             "seed", "reset-time"})
         if (vm.count(edit)) return false;
     return true;
 }
@@ -211,6 +372,10 @@ int edit(const std::vector<std::string>& args) {
         ("add-plugin", po::value<std::vector<std::string>>()->composing(),
          "TYPE[:name=value,...]: add an output or system event, or replace the dynamics/boundary/interaction/neighbourhood")
         ("remove-plugin", po::value<std::vector<std::string>>()->composing(), "TYPE or NAME: remove an output (by name first) or system event")
+        ("shear-rate", po::value<double>(),
+         "G: shear at this rate, switching together what goes with shear as init does (G > 0: LeesEdwards, SLLOD, "
+         "Shear; 0: Periodic, Newtonian, Thermo; the neighbourhood between the two); the images and the peculiar "
+         "velocities stay as they are now")
         ("rescale-temperature", po::value<double>(), "rescale peculiar velocities to this temperature")
         ("zero-momentum", "remove the mean peculiar velocity")
         ("density", po::value<double>(), "scale box and positions to this number density (refused if it would overlap)")
@@ -238,7 +403,11 @@ int edit(const std::vector<std::string>& args) {
         return kOk;
     }
     ptree& root = tree.get_child("Ricochet");
+    const auto offsetText = [&root] { return root.get_optional<std::string>("Boundary.<xmlattr>.offset"); };
+    const auto offsetBefore = offsetText();
+    std::vector<std::string> switched;
     try {
+        if (vm.count("shear-rate")) switched = applyShearRate(root, vm["shear-rate"].as<double>(), *before);
         for (const auto& s : strings("set")) applySet(root, s);
         for (const auto& s : strings("remove-plugin")) applyRemove(root, s);
         for (const auto& s : strings("add-plugin")) applyAdd(root, s, *before);
@@ -246,39 +415,59 @@ int edit(const std::vector<std::string>& args) {
         std::fprintf(stderr, "ricochet edit: %s\n", e.what());
         return kUsage;
     }
+    const bool offsetGiven = offsetText() && offsetText() != offsetBefore;
     // Any edit invalidates predicted events: drop them (and the cells that go with them).
     root.erase("Events");
     for (const char* saved : {"Cells", "Centres"}) root.get_child("Neighbourhood").erase(saved);
+    const std::string edited = input + " (edited)";
     std::unique_ptr<System> sys;
     try {
-        sys = stateFromTree(tree, input + " (edited)");
+        // Physics is checked once the images and velocities are brought up to now (below).
+        sys = stateFromTree(tree, edited, LoadChecks::Structure);
+        if (sys->dynamics->streams()) {
+            for (auto& p : sys->particles) p.streamTo(sys->now);
+        } else {  // velocity samples: brought up to now at the rate they were streamed with
+            for (std::size_t i = 0; i < sys->size(); ++i) {
+                sys->particles[i].v = before->dynamics->peculiarVelocity(before->particles[i], before->now);
+                sys->particles[i].t = sys->now;
+            }
+        }
+        // Unless the edit sets the offset itself, the images stay where they are now.
+        const double offsetNow = before->boundary->offset(before->now);
+        if (!offsetGiven && sys->boundary->schema().find("offset") && sys->boundary->offset(sys->now) != offsetNow)
+            keepImagesAtNow(*sys, offsetNow);
+        const double oldSliding = before->boundary->slidingVelocity(), newSliding = sys->boundary->slidingVelocity();
+        if (newSliding != oldSliding && before->dynamics->streams() && sys->dynamics->streams())
+            shiftStreamingProfile(*sys, oldSliding / before->boundary->length().y(), newSliding / sys->boundary->length().y());
+        verifyPhysics(*sys, edited);
     } catch (const InputError& e) {
         std::fprintf(stderr, "ricochet edit: %s; %s is not written\n", e.what(), output.c_str());
         return kUsage;
     }
-    for (std::size_t i = 0; i < sys->size(); ++i) sys->particles[i].streamTo(sys->now);
-
-    // Changing between sheared and unsheared dynamics: keep the peculiar velocities, change the profile.
-    const double oldRate = before->dynamics->shearRate(), newRate = sys->dynamics->shearRate();
-    if (oldRate != newRate) {
-        const double Ly = sys->boundary->length().y();
-        for (auto& p : sys->particles) p.v.x() += (newRate - oldRate) * (p.r.y() - 0.5 * Ly);
-        std::printf("shear rate %s -> %s: streaming profile changed, peculiar velocities kept\n",
-                    formatDouble(oldRate).c_str(), formatDouble(newRate).c_str());
+    if (const std::string mismatch = shearMismatch(*sys); !mismatch.empty()) {
+        std::fprintf(stderr, "ricochet edit: %s: %s; %s is not written\n", edited.c_str(), mismatch.c_str(), output.c_str());
+        return kUsage;
     }
+    if (!switched.empty()) std::printf("--shear-rate: %s\n", join(switched, ", ").c_str());
+    // The rate of the flow: the sliding boundary's where particles stream, the dynamics' for velocity samples.
+    auto flowRate = [](const System& s) {
+        return s.dynamics->streams() ? s.boundary->slidingVelocity() / s.boundary->length().y() : s.dynamics->shearRate();
+    };
+    if (flowRate(*before) != flowRate(*sys))
+        std::printf("shear rate %s -> %s: %s\n", formatDouble(flowRate(*before)).c_str(), formatDouble(flowRate(*sys)).c_str(),
+                    sys->dynamics->streams() ? "streaming profile changed; peculiar velocities kept, and the images where they are now"
+                                             : "peculiar velocities kept");
     try {
         if (vm.count("density")) scaleDensity(*sys, vm["density"].as<double>());
         if (vm.count("zero-momentum") || vm.count("rescale-temperature")) {
             const double T = vm.count("rescale-temperature") ? vm["rescale-temperature"].as<double>()
                                                              : sys->kineticTensor(sys->now).trace() / (3.0 * double(sys->size()));
             if (!(T > 0)) throw InputError("--rescale-temperature: must be positive");
-            const double Ly = sys->boundary->length().y(), rate = sys->dynamics->shearRate();
+            // Lab velocities carry the streaming flow; velocity samples (DSMC) are peculiar already.
+            const double Ly = sys->boundary->length().y(), rate = sys->dynamics->streams() ? sys->dynamics->shearRate() : 0;
             for (auto& p : sys->particles) p.v.x() -= rate * (p.r.y() - 0.5 * Ly);
             if (vm.count("zero-momentum")) thermalise(*sys, T);
-            else {
-                const double current = sys->kineticTensor(sys->now).trace() / (3.0 * double(sys->size()));
-                for (auto& p : sys->particles) p.v *= std::sqrt(T / current);
-            }
+            else rescaleTemperature(*sys, T);
             for (auto& p : sys->particles) p.v.x() += rate * (p.r.y() - 0.5 * Ly);
         }
     } catch (const InputError& e) {
@@ -287,9 +476,7 @@ int edit(const std::vector<std::string>& args) {
     }
     if (vm.count("seed")) sys->reseed(vm["seed"].as<std::uint64_t>());
     if (vm.count("reset-time")) {
-        sys->boundary->onRebase(sys->now);
-        for (auto& p : sys->particles) p.t = 0;
-        sys->now = 0;
+        rebaseClock(*sys, sys->now);
         sys->timeOrigin = 0;
         sys->collisions = 0;
         sys->events = 0;

@@ -235,7 +235,13 @@ int run(const std::vector<std::string>& args) {
     if (statePath.empty() && (gSignals || !failure.empty() || !diagnosis.empty()))
         statePath = stem(input) + ".interrupted.xml.gz";
     scheduler.exportEvents();
-    if (!statePath.empty()) saveState(*system, statePath);
+    try {
+        if (!statePath.empty()) saveState(*system, statePath);
+    } catch (const RunError& e) {  // a state the loader would refuse: kept beside, the good file untouched
+        if (failure.empty()) failure = diagnosis;
+        failure += (failure.empty() ? "" : "; ") + std::string(e.what());
+        statePath.clear();
+    }
     Results results;
     scheduler.report(results);
     if (!failure.empty()) results.text("run", "failure", failure);

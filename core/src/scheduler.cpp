@@ -1,7 +1,9 @@
 #include "ricochet/scheduler.hpp"
 
+#include "ricochet/diagnostics.hpp"
 #include "ricochet/errors.hpp"
 #include "ricochet/results.hpp"
+#include "ricochet/text_util.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -45,6 +47,7 @@ Scheduler::Scheduler(System& system) : sys_(system) {
     gStopReason.clear();
     if (!sys_.dynamics || !sys_.boundary || !sys_.interaction || !sys_.neighbourhood)
         throw InputError("a state needs a Dynamics, a Boundary, an Interaction and a Neighbourhood");
+    if (const auto problems = runProblems(sys_); !problems.empty()) throw InputError(problems.front());
     for (auto& o : sys_.outputs) {
         if (o->hooks() & Output::Collisions) collisionHooks_.push_back(o.get());
         if (o->hooks() & Output::Samples) sampleHooks_.push_back(o.get());
@@ -296,6 +299,25 @@ void Scheduler::rebase() {
     updateNextSystemEvent();
 }
 
+void Scheduler::checkStall() {
+    nextStallCheck_ = sys_.events + kStallEvents;
+    const double time = sys_.simTime();
+    if (time != stallTime_ || sys_.collisions != stallCollisions_) {
+        stallTime_ = time;
+        stallCollisions_ = sys_.collisions;
+        return;
+    }
+    // Stopped the way a plugin's diagnosis (inelastic collapse) stops a run: the state is saved for inspection.
+    const std::uint32_t i = queue_.top();
+    const PendingEvent::Kind kind = queue_.payload(i).kind;
+    const std::string next =
+        nextSystem_ != SIZE_MAX && nextSystemTime_ <= queue_.time(i) ? "a system event (" + sys_.systemEvents[nextSystem_]->type() + ")"
+        : kind == PendingEvent::Neighbourhood ? "a neighbourhood event (" + sys_.neighbourhood->type() + ") of particle " + std::to_string(i)
+                                              : "a pair event of particle " + std::to_string(i);
+    requestStop("the run cannot advance: " + std::to_string(kStallEvents) + " events without a collision while the clock stood at t = " +
+                formatDouble(time) + " (next: " + next + "); its times or positions are beyond what the clock resolves");
+}
+
 void Scheduler::run(const StopCondition& stop, const std::function<void(const Progress&)>& progress) {
     const auto wallStart = Clock::now();
     auto lastReport = wallStart;
@@ -303,6 +325,9 @@ void Scheduler::run(const StopCondition& stop, const std::function<void(const Pr
     info.targetCollisions = stop.collisions == UINT64_MAX ? 0 : stop.collisions;
     info.targetTime = stop.time;
     const std::uint64_t target = stop.collisions == UINT64_MAX ? UINT64_MAX : runCollisions_ + stop.collisions;
+    nextStallCheck_ = sys_.events + kStallEvents;
+    stallTime_ = sys_.simTime();
+    stallCollisions_ = sys_.collisions;
     if (!started_) {  // later calls continue the same run: statistics go on
         started_ = true;
         runStartSimTime_ = sys_.simTime();
@@ -357,6 +382,7 @@ void Scheduler::run(const StopCondition& stop, const std::function<void(const Pr
             rebase();
             nextRebase_ = nextMultiple(sys_.events, rebaseEvery_);
         }
+        if (sys_.events >= nextStallCheck_) checkStall();
 
         if (progress && (runEvents_ & 0x3fff) == 0) {
             auto now = Clock::now();

@@ -764,7 +764,81 @@ ptree stateToTree(const System& sys) {
     return tree;
 }
 
+namespace {
+
+std::string vectorText(const Vec3& v) {
+    return "(" + formatDouble(v.x()) + ", " + formatDouble(v.y()) + ", " + formatDouble(v.z()) + ")";
+}
+
+/// The first value of `sys` that a load would refuse, as the loader names it; empty if none. The values the
+/// rows hold (finite, energies that do not overflow, saved events that name particles), then the physics a
+/// load checks (inside the box, times, overlaps: verifyPhysics). Plugins' own rows are checked by their load.
+std::string whyUnloadable(const System& sys) {
+    if (!std::isfinite(sys.now) || !std::isfinite(sys.timeOrigin))
+        return "<Clock>: time_origin = " + formatDouble(sys.timeOrigin) + ", now = " + formatDouble(sys.now) + " (not finite)";
+    const double n = double(sys.size());
+    for (std::size_t i = 0; i < sys.size(); ++i) {
+        const Particle& p = sys.particles[i];
+        const std::string particle = "<Particles>: particle " + std::to_string(i);
+        if (p.species >= sys.species.size()) return particle + ": species " + std::to_string(p.species) + " is not defined";
+        if (!p.r.allFinite() || !p.v.allFinite() || !std::isfinite(p.t))
+            return particle + ": position " + vectorText(p.r) + ", velocity " + vectorText(p.v) + ", time " + formatDouble(p.t) +
+                   " (not all finite)";
+        const double energy = sys.species[p.species].mass * p.v.squaredNorm();
+        if (!std::isfinite(energy) || !std::isfinite(energy * n))
+            return particle + ": velocity " + vectorText(p.v) + " is too large (its kinetic energy overflows)";
+    }
+    if (!sys.pendingEvents.empty()) {
+        if (sys.pendingEvents.size() != sys.size())
+            return "<Events>: " + std::to_string(sys.pendingEvents.size()) + " events for " + std::to_string(sys.size()) + " particles";
+        for (std::size_t i = 0; i < sys.size(); ++i) {
+            const PendingEvent& e = sys.pendingEvents[i];
+            if (e.kind == PendingEvent::None) continue;
+            if (e.kind > PendingEvent::Neighbourhood || !std::isfinite(e.time) ||
+                (e.kind == PendingEvent::Pair && e.partner >= sys.size()))
+                return "<Events>: particle " + std::to_string(i) + ": kind " + std::to_string(int(e.kind)) + ", time " +
+                       formatDouble(e.time) + ", partner " + std::to_string(e.partner);
+        }
+    }
+    if (!sys.dynamics || !sys.boundary || !sys.interaction) return "";  // (a state being built: nothing to check against)
+    try {
+        verifyPhysics(sys, "");
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        return what.compare(0, 2, ": ") == 0 ? what.substr(2) : what;
+    }
+    return "";
+}
+
+/// Where a state the loader would refuse goes instead of `path`: beside it, named so that nothing takes it
+/// for the good one (b.xml.gz -> b.invalid.xml.gz).
+std::string besideAsInvalid(const std::string& path) {
+    for (const char* suffix : {".xml.gz", ".xml", ".gz"})
+        if (endsWith(path, suffix) && path.size() > std::strlen(suffix))
+            return path.substr(0, path.size() - std::strlen(suffix)) + ".invalid" + suffix;
+    return path + ".invalid";
+}
+
+void writeState(const System& system, const std::string& path);
+
+}  // namespace
+
 void saveState(const System& system, const std::string& path) {
+    const std::string why = whyUnloadable(system);
+    if (why.empty()) return writeState(system, path);
+    // A state that cannot be loaded again must not replace a good file: it is kept beside, for inspection.
+    std::string kept = "it is not written (the target is a device)";
+    if (!isSpecialFile(path)) {
+        const std::string beside = besideAsInvalid(path);
+        writeState(system, beside);
+        kept = "it is written to " + beside + " instead, for inspection";
+    }
+    throw RunError(path + ": not replaced: the state would not load again (" + why + "); " + kept);
+}
+
+namespace {
+
+void writeState(const System& system, const std::string& path) {
     if (!endsWith(path, ".gz")) return writeAtomically(path, formatXml(stateToTree(system)));
     // Formatted straight into the compressor, and from it into the file: neither the XML nor the compressed
     // bytes exist as a whole.
@@ -781,5 +855,7 @@ void saveState(const System& system, const std::string& path) {
         buffer.finish();
     }}});
 }
+
+}  // namespace
 
 }  // namespace ricochet

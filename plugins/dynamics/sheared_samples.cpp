@@ -7,6 +7,7 @@
 
 #include "ricochet/registry.hpp"
 #include "ricochet/system.hpp"
+#include "ricochet/text_util.hpp"
 
 namespace ricochet {
 
@@ -19,7 +20,13 @@ public:
                 .real("shear_rate", "0", "1/time", "strain rate g of u = g y x (0: no shear)", 0);
         return schema;
     }
-    ShearedSamples(const Config& config, System&) : rate_(config.real("shear_rate")) {}
+    ShearedSamples(const Config& config, System& system) : rate_(config.real("shear_rate")) {
+        // The shear shifts relative velocities by up to rate * sigma, and DSMC squares them.
+        const double shift = rate_ * system.maxDiameter();
+        if (!(shift <= kFastestShift))
+            config.fail("shear_rate", formatDouble(rate_) + " shifts the velocities of colliding samples by " + formatDouble(shift) +
+                                          " (shear_rate * sigma), beyond " + formatDouble(kFastestShift) + ": their squares would overflow");
+    }
 
     const PluginSchema& schema() const override { return describe(); }
     void save(ConfigWriter& out) const override { out.set("shear_rate", rate_); }
@@ -38,6 +45,7 @@ public:
     double flightLength(const Vec3& V, double tau) const override { return sllod::flightLength(rate_, V, tau); }
 
 private:
+    static constexpr double kFastestShift = 1e100;
     double rate_;
 };
 

@@ -71,6 +71,10 @@ public:
         }
         rate_ = 4 * M_PI * sigma_ * sigma_ * chi_ * density;
 
+        // First guess of the largest k.g: three standard deviations of a relative velocity component plus the
+        // shear shift. P_max grows to the true maximum within the first steps.
+        const double T = sys_.kineticTensor(sys_.now).trace() / (3 * n_ * mass_);
+        const double w = 3 * std::sqrt(2 * std::max(T, 1e-300) / mass_) + sigma_ * sys_.dynamics->shearRate();
         const ptree& e = config.element();
         auto state = [&](const char* name) { return e.get_optional<std::string>(std::string("<xmlattr>.") + name); };
         if (state("p_max") && state("time_step") && state("next_time")) {
@@ -81,11 +85,8 @@ public:
             if (!(pMax_ > 0) || !(dt_ > 0) || !std::isfinite(next_) || left_ < -1)
                 throw InputError(where + ": saved DSMC state (p_max, time_step, next_time, candidates_left) is not valid");
             if (next_ < sys_.now) next_ = sys_.now, left_ = -1;  // the clock was reset (ricochet edit)
+            checkSavedStep(config);
         } else {
-            // First guess of the largest k.g: three standard deviations of a relative velocity component plus the
-            // shear shift. P_max grows to the true maximum within the first steps.
-            const double T = sys_.kineticTensor(sys_.now).trace() / (3 * n_ * mass_);
-            const double w = 3 * std::sqrt(2 * std::max(T, 1e-300) / mass_) + sigma_ * sys_.dynamics->shearRate();
             if (dtParam_ > 0) {
                 dt_ = dtParam_;
                 pMax_ = rate_ * w * dt_;
@@ -96,6 +97,9 @@ public:
             next_ = sys_.now + dt_;
             left_ = -1;
         }
+        // What the steps to come draw: max_candidates, or with a fixed dt P_max rescaled to it (endStep).
+        if (dtParam_ > 0) checkCandidates(config, "dt", formatDouble(dtParam_), 0.5 * n_ * pMax_ * (dtParam_ / dt_));
+        else checkCandidates(config, "max_candidates", formatDouble(maxCandidates_), maxCandidates_);
     }
 
     const PluginSchema& schema() const override { return describe(); }
@@ -157,6 +161,31 @@ public:
     }
 
 private:
+    /// Candidates a step draws on average (N P_max / 2) below this, and a collision takes a million steps or
+    /// more: a run that cannot advance (dt = 1e-300 gave 709 M events and no collision). Above kMostCandidates
+    /// a step's count would near the range of its integer, and one firing could draw for hours.
+    static constexpr double kFewestCandidates = 1e-6, kMostCandidates = 1e12;
+
+    void checkCandidates(const Config& config, const char* name, const std::string& value, double perStep) const {
+        if (perStep >= kFewestCandidates && perStep <= kMostCandidates) return;
+        config.fail(name, value + " gives " + formatDouble(perStep) + " candidate pairs per step (N p_max / 2), outside [" +
+                              formatDouble(kFewestCandidates) + ", " + formatDouble(kMostCandidates) + "]: " +
+                              (perStep < kFewestCandidates ? "a collision would take millions of steps" : "a step would never end") +
+                              (std::string(name) == "dt" ? "; dt = 0 chooses the step automatically" : ""));
+    }
+
+    /// The step saved in the middle: its candidates, those left, and its time (at most one step ahead).
+    void checkSavedStep(const Config& config) const {
+        const double perStep = 0.5 * n_ * pMax_;
+        checkCandidates(config, "p_max", formatDouble(pMax_), perStep);
+        if (double(left_) > std::floor(perStep) + 1)
+            config.fail("candidates_left", std::to_string(left_) + " is more than a step draws (at most " +
+                                               formatDouble(std::floor(perStep) + 1) + " at p_max = " + formatDouble(pMax_) + ")");
+        if (next_ > sys_.now + dt_ * (1 + 1e-9))
+            config.fail("next_time", formatDouble(next_) + " is more than one time_step (" + formatDouble(dt_) +
+                                         ") after the clock (now = " + formatDouble(sys_.now) + ")");
+    }
+
     static void bringUpToDate(Particle& p, double g, double now) {
         if (p.t != now) {
             p.v.x() -= g * p.v.y() * (now - p.t);

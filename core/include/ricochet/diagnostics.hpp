@@ -14,10 +14,20 @@ struct Overlap {
 };
 
 /// Pairs closer than their contact distance by more than `tolerance` (in units of the pair's diameter), at
-/// the local time `now`, nearest images. Expected O(N). At most `limit` are returned, deepest first.
+/// the state's local time `now`, nearest images; across sliding (Lees-Edwards) faces the images at the offset
+/// of `now`. Expected O(N). At most `limit` are returned, deepest first.
 std::vector<Overlap> findOverlaps(const System& system, double tolerance, std::size_t limit = 100);
 
-/// Every physical problem of a loaded state, one line each (empty: none).
+/// Empty, or why a boundary whose images slide goes with streaming dynamics that do not shear at its rate
+/// (e.g. Newtonian in a Lees-Edwards box: "temperatures" would include the flow). Names the cure.
+std::string shearMismatch(const System& system);
+
+/// What a run of this state cannot advance from, or would measure wrongly, though every value is valid on
+/// its own: shearMismatch; speeds so small that their squares underflow. The scheduler refuses to start on
+/// such a state (so `run` and `check` refuse it); `info` and `edit` accept it, so it can be repaired.
+std::vector<std::string> runProblems(const System& system);
+
+/// Every physical problem of a loaded state, one line each (empty: none); runProblems among them.
 std::vector<std::string> checkState(const System& system, double overlapTolerance);
 
 }  // namespace ricochet

@@ -82,6 +82,9 @@ private:
     void drainCandidatePrefetches();
     void executeSystemEvent(std::size_t k);
     void updateNextSystemEvent();
+    /// The stall guard, every kStallEvents events: if neither the clock nor the collision count has moved
+    /// since the previous look, the run cannot advance and is stopped with a diagnosis (requestStop).
+    void checkStall();
 
     System& sys_;
     EventQueue<ScheduledEvent> queue_;  ///< every particle's next event, by time
@@ -112,6 +115,11 @@ private:
     std::size_t nextSystem_ = SIZE_MAX;
     double nextSystemTime_ = INFINITY;
     std::uint64_t rebaseEvery_ = 0, nextRebase_ = 0;
+    /// At 2-30 M events per second, under a second of a frozen clock; no run meets as many events
+    /// at one instant without a collision (simultaneous events are a handful).
+    static constexpr std::uint64_t kStallEvents = std::uint64_t(1) << 20;
+    std::uint64_t nextStallCheck_ = 0, stallCollisions_ = 0;
+    double stallTime_ = 0;
     bool streams_ = true;
     bool started_ = false;
     std::uint64_t runCollisions_ = 0, runEvents_ = 0;
