@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes the bad-input corpus: small broken state files made from three good ones (valid.xml, a new state;
 valid_running.xml, a state written after a run, with <Events> and <Cells>; valid_lists.xml, a NeighbourList
-state after a run, with <Centres>), and cases.tsv, which says for each
+state after a run, with <Centres>; valid_dsmc.xml, a sheared DSMC state of 16 samples in mid-step), and
+cases.tsv, which says for each
 file what the one-line error must name. Deterministic (gzip without time stamp), so the committed files are
 exactly what this script writes:
 
@@ -54,6 +55,7 @@ def cases():
     V = open(os.path.join(HERE, "valid.xml")).read()
     W = open(os.path.join(HERE, "valid_running.xml")).read()
     N = open(os.path.join(HERE, "valid_lists.xml")).read()
+    D = open(os.path.join(HERE, "valid_dsmc.xml")).read()
     # (file name, bytes, [substrings the error must contain besides the file name]). A last "@run,check" says
     # the state is well formed but cannot run: `info` describes it and `edit` may repair it.
     c = []
@@ -137,6 +139,30 @@ def cases():
     add("cells_count.xml", re.sub(r"<Cells>\n8 ", "<Cells>\n", W), "<Cells>", "16 cell indices")
     add("centre_outside_box.xml", re.sub(r"<Centres>\n[0-9.e+-]+ ", "<Centres>\n-0.75 ", N, count=1),
         "<Centres> row 1", "x = -0.75", "outside the box", "@run,check")
+
+    # Physics that is valid value by value and wrong as a whole; runs that cannot advance.
+    def sheared(text, rate="1", offset="0", dynamics="SLLOD"):
+        text = replace(text, '<Boundary type="Periodic" lx="6" ly="6" lz="6"/>',
+                       f'<Boundary type="LeesEdwards" lx="6" ly="6" lz="6" shear_rate="{rate}" offset="{offset}"/>')
+        return replace(text, '<Dynamics type="Newtonian"/>', f'<Dynamics type="{dynamics}"/>')
+    add("shear_rate_huge.xml", sheared(V, rate="1e300"), "<Boundary type=\"LeesEdwards\">", "shear_rate: 1e+300", "overflow")
+    add("offset_without_shear.xml", sheared(V, rate="0", offset="3", dynamics="Newtonian"), "offset: 3 with shear_rate 0")
+    # Particles 0 and 10 touch only through the image across the y faces, displaced by the offset 3.
+    add("overlap_across_sliding_face.xml", particle_row(particle_row(sheared(V, offset="3"), 0, 3, "0.2"), 10, 3, "5.9"),
+        "particles 0 and 10 overlap", "0.7")
+    add("newtonian_in_sliding_box.xml", sheared(V, dynamics="Newtonian"), "<Dynamics type=\"Newtonian\">",
+        "--shear-rate 1", "@run,check,edit")
+    slow = V
+    for i in range(16):
+        for column in (5, 6, 7): slow = particle_row(slow, i, column, "1e-300")
+    add("velocities_tiny.xml", slow, "every velocity component is below 1e-100", "@run,check")
+    add("dsmc_dt_tiny.xml", replace(D, 'dt="0"', 'dt="1e-300"'), "EnskogDSMC", "dt: 1e-300", "candidate pairs per step")
+    add("dsmc_candidates_left.xml", re.sub(r'candidates_left="[0-9-]+"', 'candidates_left="1000000000000"', D),
+        "candidates_left: 1000000000000", "more than a step draws")
+    add("dsmc_next_time_far.xml", re.sub(r'next_time="[^"]+"', 'next_time="1e300"', D), "next_time: 1e+300",
+        "more than one time_step")
+    add("dsmc_shear_huge.xml", replace(D, 'type="ShearedSamples" shear_rate="1"', 'type="ShearedSamples" shear_rate="1e300"'),
+        "<Dynamics type=\"ShearedSamples\">", "shear_rate: 1e+300")
     return c
 
 
