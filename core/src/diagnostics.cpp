@@ -65,11 +65,12 @@ std::vector<Overlap> findOverlaps(const System& sys, double tolerance, std::size
         std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
         for (std::uint32_t i = 0; i < n; ++i) members[next[cellOf[i]]++] = i;
     }
+    // With fewer than 3 cells on a side, neighbouring offsets alias: each cell is visited once.
+    const bool aliased = *std::min_element(cells, cells + 3) < 3;
     std::vector<std::size_t> visited;
     for (std::uint32_t i = 0; i < n; ++i) {
         const Vec3 ri = at(i);
         const int hy = homeOf(ri.y(), 1), hz = homeOf(ri.z(), 2);
-        // With fewer than 3 cells on a side, neighbouring offsets alias: visit each cell once.
         visited.clear();
         for (int dz = -1; dz <= 1; ++dz)
             for (int dy = -1; dy <= 1; ++dy) {
@@ -79,8 +80,10 @@ std::vector<Overlap> findOverlaps(const System& sys, double tolerance, std::size
                 const int hx = homeOf(ri.x() - ny * offset, 0);
                 for (int dx = -1; dx <= 1; ++dx) {
                     const std::size_t k = key(hx + dx, hy + dy, hz + dz);
-                    if (std::find(visited.begin(), visited.end(), k) != visited.end()) continue;
-                    visited.push_back(k);
+                    if (aliased) {
+                        if (std::find(visited.begin(), visited.end(), k) != visited.end()) continue;
+                        visited.push_back(k);
+                    }
                     for (std::uint32_t s = start[k]; s < start[k + 1]; ++s) {
                         const std::uint32_t j = members[s];
                         if (j <= i) continue;
