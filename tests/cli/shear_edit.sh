@@ -73,6 +73,13 @@ p=$(plugins e.xml.gz)
     fail "--shear-rate 3 on a sheared state changed more than the boundary: $p"
 expect 0 "check after --shear-rate 3" -- "$R" check e.xml.gz
 
+# Temperatures are those of the peculiar velocities, so a rescaled sheared state has the temperature asked.
+expect 0 "--rescale-temperature 2 under shear" -- "$R" edit b.xml.gz -o r.xml.gz --rescale-temperature 2
+same_number 2 "$(temperature r.xml.gz)" 1e-12 "temperature after --rescale-temperature 2 under shear"
+# --reset-time moves every stored time with the clock: the images stay, and so does the DSMC step (below).
+expect 0 "--reset-time under shear" -- "$R" edit b.xml.gz -o rt.xml.gz --reset-time
+[ "$(offset_now b.xml.gz)" = "$(offset_now rt.xml.gz)" ] || fail "--reset-time moved the images"
+
 # --- Stopping the shear: only where the images line up. ------------------------------------------------------
 expect 2 "--shear-rate 0 with displaced images" -- "$R" edit b.xml.gz -o f.xml.gz --shear-rate 0
 says "line up at t =" "--shear-rate 0 with displaced images"
@@ -106,6 +113,12 @@ same_number "$(temperature m2.xml.gz)" "$(temperature m3.xml.gz)" 1e-12 "DSMC te
 expect 0 "--shear-rate 0 on DSMC" -- "$R" edit m2.xml.gz -o m4.xml.gz --shear-rate 0
 [[ "$(plugins m4.xml.gz)" == *"Thermo"* ]] || fail "DSMC --shear-rate 0 kept $(plugins m4.xml.gz)"
 "$R" run m4.xml.gz --collisions 3000 -q
+expect 0 "--reset-time on DSMC" -- "$R" edit m2.xml.gz -o m5.xml.gz --reset-time
+python3 - m5.xml.gz <<'PY' || fail "--reset-time left the DSMC step behind the clock: $(zcat m5.xml.gz | grep -o '<SystemEvent [^>]*>')"
+import gzip, re, sys
+e = re.search(r"<SystemEvent [^>]*>", gzip.open(sys.argv[1], "rt").read()).group(0)
+sys.exit(not 0 <= float(re.search(r'next_time="([^"]*)"', e).group(1)) <= float(re.search(r'time_step="([^"]*)"', e).group(1)))
+PY
 
 # --- A sliding box with dynamics that do not shear with it. ---------------------------------------------------------
 expect 2 "--add-plugin LeesEdwards alone" -- "$R" edit p2.xml.gz -o x.xml.gz --add-plugin LeesEdwards:shear_rate=1
