@@ -1,8 +1,10 @@
 // ricochet edit: modify a saved state and write a new one, keeping everything else exactly.
 //
 // Plugin edits (--set, --add-plugin, --remove-plugin) are made on the XML tree and then validated by
-// loading it; physical edits (--rescale-temperature, --density, ...) are made on the loaded state. The result
-// is written only if everything succeeded, atomically, so a failed edit never costs the input.
+// loading it; physical edits (--rescale-temperature, --density, ...) are made on the loaded state. Between the
+// two, the edited state is brought to the input's time without a jump (continueAtNow): a new shear rate keeps
+// the images and the peculiar velocities as they are. The result is written only if everything succeeded,
+// atomically, so a failed edit never costs the input.
 #include "commands.hpp"
 #include "generate.hpp"
 #include "options.hpp"
@@ -20,10 +22,10 @@ namespace ricochet::cli {
 namespace {
 
 const std::vector<std::string> kSingleKinds{"Boundary", "Dynamics", "Interaction", "Neighbourhood"};
+const std::vector<std::string> kListKinds{"Output", "SystemEvent"};
 /// Sliding images within this fraction of a diameter of lining up count as lined up (--shear-rate 0): a run
 /// stopped at the time they do gets there to round-off.
 constexpr double kLinedUp = 1e-8;
-const std::vector<std::string> kListKinds{"Output", "SystemEvent"};
 
 std::string listElement(const std::string& kind) { return kind == "Output" ? "Outputs" : "SystemEvents"; }
 
@@ -218,18 +220,47 @@ std::string switchFlowOutputs(ptree& root, bool sheared) {
     return changed;
 }
 
+/// --shear-rate 0 on a sheared state: a periodic box is continuous with the sliding images only where they
+/// line up again. Names the time they do.
+void requireImagesLinedUp(const System& before) {
+    const double offset = before.boundary->offset(before.now), Lx = before.boundary->length().x();
+    if (std::min(offset, Lx - offset) <= kLinedUp * before.maxDiameter()) return;
+    throw InputError("--shear-rate 0: the Lees-Edwards images are displaced by " + formatDouble(offset) + " at t = " +
+                     formatDouble(before.simTime()) +
+                     "; a periodic box would move them and change every pair across the y faces. They line up at t = " +
+                     formatDouble(before.simTime() + (Lx - offset) / before.boundary->slidingVelocity()) +
+                     ": run to there ('ricochet run STATE --time T -o OUT') and edit that state");
+}
+
+/// The neighbourhood init chooses at this rate, unless the state has it already (parameters, defaults
+/// included, the same). Returns what changed, or "".
+std::string chooseShearNeighbourhood(ptree& root, double rate, const System& before) {
+    const std::string spec = chooseNeighbourhood(before.numberDensity(), rate, before.boundary->length(), before.maxDiameter());
+    ptree& current = root.get_child("Neighbourhood");
+    const ptree chosen = elementOfSpec(spec, "--shear-rate");
+    bool same = typeOf(current) == typeOf(chosen);
+    if (const PluginSchema* schema = schemaOf("Neighbourhood", typeOf(chosen)); same && schema)
+        for (const ParamSpec& p : schema->params())
+            same = same && current.get<std::string>("<xmlattr>." + p.name, p.defaultValue) ==
+                               chosen.get<std::string>("<xmlattr>." + p.name, p.defaultValue);
+    if (same) return "";
+    const std::string changed = "Neighbourhood " + typeOf(current) + " -> " + spec;
+    current = chosen;
+    return changed;
+}
+
 /// --shear-rate G: everything that goes with shear, switched together as init chooses it. Velocity samples
 /// (DSMC) take the rate in their dynamics; trajectories take a LeesEdwards box and SLLOD dynamics (G > 0) or a
 /// Periodic box and Newtonian dynamics (G = 0), and between the two the neighbourhood init would choose. The
 /// offset and the velocities are made continuous afterwards (keepImagesAtNow, shiftStreamingProfile).
+/// Returns what changed, for the report.
 std::vector<std::string> applyShearRate(ptree& root, double rate, const System& before) {
     if (!(rate >= 0) || !std::isfinite(rate)) throw InputError("--shear-rate " + formatDouble(rate) + ": must be finite and >= 0");
     std::vector<std::string> changed;
     auto replace = [&](const std::string& kind, ptree element) {
         ptree& current = root.get_child(kind);
-        const std::string from = typeOf(current), to = typeOf(element);
+        if (typeOf(current) != typeOf(element)) changed.push_back(kind + " " + typeOf(current) + " -> " + typeOf(element));
         current = std::move(element);
-        if (from != to) changed.push_back(kind + " " + from + " -> " + to);
     };
     if (!before.dynamics->streams()) {
         ptree& dynamics = root.get_child("Dynamics");
@@ -239,18 +270,9 @@ std::vector<std::string> applyShearRate(ptree& root, double rate, const System& 
         dynamics.put("<xmlattr>.shear_rate", formatDouble(rate));
     } else {
         const Vec3 L = before.boundary->length();
-        const double oldRate = before.boundary->slidingVelocity() / L.y();
-        if (rate == 0 && oldRate != 0) {
-            // A periodic box is continuous with the sliding images only where they line up again.
-            const double offset = before.boundary->offset(before.now), Lx = L.x();
-            if (std::min(offset, Lx - offset) > kLinedUp * before.maxDiameter())
-                throw InputError("--shear-rate 0: the Lees-Edwards images are displaced by " + formatDouble(offset) +
-                                 " at t = " + formatDouble(before.simTime()) +
-                                 "; a periodic box would move them and change every pair across the y faces. They line up at t = " +
-                                 formatDouble(before.simTime() + (Lx - offset) / before.boundary->slidingVelocity()) +
-                                 ": run to there ('ricochet run STATE --time T -o OUT') and edit that state");
-        }
-        ptree boundary;
+        const bool wasSheared = before.boundary->slidingVelocity() != 0;
+        if (rate == 0 && wasSheared) requireImagesLinedUp(before);
+        ptree boundary;  // a Lees-Edwards box keeps its element (its offset), with the new rate
         boundary.put("<xmlattr>.type", rate > 0 ? "LeesEdwards" : "Periodic");
         if (rate > 0 && typeOf(root.get_child("Boundary")) == "LeesEdwards") boundary = root.get_child("Boundary");
         for (int a = 0; a < 3; ++a) boundary.put(std::string("<xmlattr>.l") + "xyz"[a], formatDouble(L[a]));
@@ -259,20 +281,9 @@ std::vector<std::string> applyShearRate(ptree& root, double rate, const System& 
         ptree dynamics;
         dynamics.put("<xmlattr>.type", rate > 0 ? "SLLOD" : "Newtonian");
         if (typeOf(root.get_child("Dynamics")) != typeOf(dynamics)) replace("Dynamics", dynamics);
-        if ((oldRate > 0) != (rate > 0)) {
-            const std::string spec = chooseNeighbourhood(before.numberDensity(), rate, L, before.maxDiameter());
-            ptree& current = root.get_child("Neighbourhood");
-            const ptree chosen = elementOfSpec(spec, "--shear-rate");
-            bool same = typeOf(current) == typeOf(chosen);  // and every parameter, defaults included
-            if (const PluginSchema* schema = schemaOf("Neighbourhood", typeOf(chosen)); same && schema)
-                for (const ParamSpec& p : schema->params())
-                    same = same && current.get<std::string>("<xmlattr>." + p.name, p.defaultValue) ==
-                                       chosen.get<std::string>("<xmlattr>." + p.name, p.defaultValue);
-            if (!same) {
-                changed.push_back("Neighbourhood " + typeOf(current) + " -> " + spec);
-                current = chosen;
-            }
-        }
+        if (wasSheared != (rate > 0))
+            if (std::string neighbourhood = chooseShearNeighbourhood(root, rate, before); !neighbourhood.empty())
+                changed.push_back(neighbourhood);
     }
     if (std::string outputs = switchFlowOutputs(root, rate > 0); !outputs.empty()) changed.push_back(outputs);
     return changed;
@@ -331,6 +342,26 @@ void rescaleTemperature(System& sys, double T) {
     }
     if (!(current > 0)) throw InputError("--rescale-temperature: every peculiar velocity is zero, so there is nothing to rescale");
     for (auto& p : sys.particles) p.v *= std::sqrt(T / current);
+}
+
+/// Brings the edited state `sys` to the time of `before` without a jump: every particle at now (velocity
+/// samples at the rate they were streamed with); the images where they are (unless the edit set the offset);
+/// the peculiar velocities kept where the rate of the flow changed.
+void continueAtNow(System& sys, const System& before, bool offsetGiven) {
+    if (sys.dynamics->streams()) {
+        for (auto& p : sys.particles) p.streamTo(sys.now);
+    } else {
+        for (std::size_t i = 0; i < sys.size(); ++i) {
+            sys.particles[i].v = before.dynamics->peculiarVelocity(before.particles[i], before.now);
+            sys.particles[i].t = sys.now;
+        }
+    }
+    const double offsetNow = before.boundary->offset(before.now);
+    if (!offsetGiven && sys.boundary->schema().find("offset") && sys.boundary->offset(sys.now) != offsetNow)
+        keepImagesAtNow(sys, offsetNow);
+    const double oldSliding = before.boundary->slidingVelocity(), newSliding = sys.boundary->slidingVelocity();
+    if (newSliding != oldSliding && before.dynamics->streams() && sys.dynamics->streams())
+        shiftStreamingProfile(sys, oldSliding / before.boundary->length().y(), newSliding / sys.boundary->length().y());
 }
 
 void scaleDensity(System& sys, double density) {
@@ -422,23 +453,9 @@ int edit(const std::vector<std::string>& args) {
     const std::string edited = input + " (edited)";
     std::unique_ptr<System> sys;
     try {
-        // Physics is checked once the images and velocities are brought up to now (below).
+        // Physics is checked once the images and velocities are brought up to now.
         sys = stateFromTree(tree, edited, LoadChecks::Structure);
-        if (sys->dynamics->streams()) {
-            for (auto& p : sys->particles) p.streamTo(sys->now);
-        } else {  // velocity samples: brought up to now at the rate they were streamed with
-            for (std::size_t i = 0; i < sys->size(); ++i) {
-                sys->particles[i].v = before->dynamics->peculiarVelocity(before->particles[i], before->now);
-                sys->particles[i].t = sys->now;
-            }
-        }
-        // Unless the edit sets the offset itself, the images stay where they are now.
-        const double offsetNow = before->boundary->offset(before->now);
-        if (!offsetGiven && sys->boundary->schema().find("offset") && sys->boundary->offset(sys->now) != offsetNow)
-            keepImagesAtNow(*sys, offsetNow);
-        const double oldSliding = before->boundary->slidingVelocity(), newSliding = sys->boundary->slidingVelocity();
-        if (newSliding != oldSliding && before->dynamics->streams() && sys->dynamics->streams())
-            shiftStreamingProfile(*sys, oldSliding / before->boundary->length().y(), newSliding / sys->boundary->length().y());
+        continueAtNow(*sys, *before, offsetGiven);
         verifyPhysics(*sys, edited);
     } catch (const InputError& e) {
         std::fprintf(stderr, "ricochet edit: %s; %s is not written\n", e.what(), output.c_str());
