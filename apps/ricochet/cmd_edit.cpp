@@ -305,7 +305,7 @@ void rebaseClock(System& sys, double shift) {
 
 /// A change of the sliding velocity keeps the images where they are now: the clock is rebased so that now is
 /// local time 0, where the boundary's offset is the saved one, and that is set to the offset the images had.
-/// (Keeping the offset at the time origin instead made them jump by the change of rate times the time since.)
+/// (Keeping the offset at the time origin instead would move them by the change of rate times the local time.)
 void keepImagesAtNow(System& sys, double offsetNow) {
     rebaseClock(sys, sys.now);
     ptree element;

@@ -162,8 +162,8 @@ public:
 
 private:
     /// Candidates a step draws on average (N P_max / 2) below this, and a collision takes a million steps or
-    /// more: a run that cannot advance (dt = 1e-300 gave 709 M events and no collision). Above kMostCandidates
-    /// a step's count would near the range of its integer, and one firing could draw for hours.
+    /// more: a run that cannot advance (at dt = 1e-300, hundreds of millions of steps pass without one). Above
+    /// kMostCandidates a step's count nears the range of its integer, and one firing could draw for hours.
     static constexpr double kFewestCandidates = 1e-6, kMostCandidates = 1e12;
 
     void checkCandidates(const Config& config, const char* name, const std::string& value, double perStep) const {
