@@ -298,6 +298,30 @@ def cases():
         "out of range")
     add("particle_time_minus3.xml", particle_row(V, 1, 8, "-3"), "particles 1 and 15 overlap", "particle 1 is moved",
         "t = -3", "@run,info,edit")
+
+    # Physics that is valid value by value and wrong as a whole; runs that cannot advance.
+    def sheared(text, rate="1", offset="0", dynamics="SLLOD"):
+        text = replace(text, '<Boundary type="Periodic" lx="6" ly="6" lz="6"/>',
+                       f'<Boundary type="LeesEdwards" lx="6" ly="6" lz="6" shear_rate="{rate}" offset="{offset}"/>')
+        return replace(text, '<Dynamics type="Newtonian"/>', f'<Dynamics type="{dynamics}"/>')
+    add("shear_rate_huge.xml", sheared(V, rate="1e300"), "<Boundary type=\"LeesEdwards\">", "shear_rate: 1e+300", "overflow")
+    add("offset_without_shear.xml", sheared(V, rate="0", offset="3", dynamics="Newtonian"), "offset: 3 with shear_rate 0")
+    # Particles 0 and 10 touch only through the image across the y faces, displaced by the offset 3.
+    add("overlap_across_sliding_face.xml", particle_row(particle_row(sheared(V, offset="3"), 0, 3, "0.2"), 10, 3, "5.9"),
+        "particles 0 and 10 overlap", "0.7")
+    add("newtonian_in_sliding_box.xml", sheared(V, dynamics="Newtonian"), "<Dynamics type=\"Newtonian\">",
+        "--shear-rate 1", "@run,check,edit")
+    slow = V
+    for i in range(16):
+        for column in (5, 6, 7): slow = particle_row(slow, i, column, "1e-300")
+    add("velocities_tiny.xml", slow, "every velocity component is below 1e-100", "@run,check")
+    add("dsmc_dt_tiny.xml", replace(D, 'dt="0"', 'dt="1e-300"'), "EnskogDSMC", "dt: 1e-300", "candidate pairs per step")
+    add("dsmc_candidates_left.xml", re.sub(r'candidates_left="[0-9-]+"', 'candidates_left="1000000000000"', D),
+        "candidates_left: 1000000000000", "more than a step draws")
+    add("dsmc_next_time_far.xml", re.sub(r'next_time="[^"]+"', 'next_time="1e300"', D), "next_time: 1e+300",
+        "more than one time_step")
+    add("dsmc_shear_huge.xml", replace(D, 'type="ShearedSamples" shear_rate="1"', 'type="ShearedSamples" shear_rate="1e300"'),
+        "<Dynamics type=\"ShearedSamples\">", "shear_rate: 1e+300")
     return c
 
 
