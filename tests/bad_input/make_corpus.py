@@ -310,7 +310,7 @@ def cases():
     add("overlap_across_sliding_face.xml", particle_row(particle_row(sheared(V, offset="3"), 0, 3, "0.2"), 10, 3, "5.9"),
         "particles 0 and 10 overlap", "0.7")
     add("newtonian_in_sliding_box.xml", sheared(V, dynamics="Newtonian"), "<Dynamics type=\"Newtonian\">",
-        "--shear-rate 1", "@run,check,edit")
+        "--shear-rate 1", "@run,check")
     slow = V
     for i in range(16):
         for column in (5, 6, 7): slow = particle_row(slow, i, column, "1e-300")

@@ -45,5 +45,5 @@ assert json.load(open("c.json"))["rows"] == len(a)
 PY
 "$R" plot ts.csv -o png >plot.out || fail "ricochet plot of a time series: $(cat plot.out)"
 [ "$(head -c 8 png/ts.png | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || fail "png/ts.png is not a PNG"
-refused "both every_collisions and every_time" "every_time" -- "$R" run s.xml.gz --collisions 10 --add-output TimeSeries:every_collisions=5,every_time=1 -q
+REFUSED_STATUS=2 refused "both every_collisions and every_time" "every_time" -- "$R" run s.xml.gz --collisions 10 --add-output TimeSeries:every_collisions=5,every_time=1 -q
 echo ok
