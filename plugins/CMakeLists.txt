@@ -20,6 +20,7 @@ add_library(ricochet_plugins OBJECT
   output/energy_loss.cpp
   output/collision_times.cpp
   output/trajectory.cpp
-  output/time_series.cpp)
+  output/time_series.cpp
+  output/profiles.cpp)
 target_link_libraries(ricochet_plugins PUBLIC ricochet_core ZLIB::ZLIB)
 set_target_properties(ricochet_plugins PROPERTIES POSITION_INDEPENDENT_CODE ON)

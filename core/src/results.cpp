@@ -4,6 +4,7 @@
 
 #include <boost/property_tree/ptree.hpp>
 #include <boost/property_tree/xml_parser.hpp>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <sstream>
@@ -128,6 +129,25 @@ std::string Results::toXml() const {
     return out.str();
 }
 
+namespace {
+
+/// A JSON string literal: quotes, backslashes and control characters escaped.
+std::string jsonString(const std::string& text) {
+    std::string out = "\"";
+    for (const char c : text) {
+        if (c == '"' || c == '\\') out += '\\', out += c;
+        else if (c == '\n') out += "\\n";
+        else if (static_cast<unsigned char>(c) < 0x20) {
+            char code[8];
+            std::snprintf(code, sizeof code, "\\u%04x", c);
+            out += code;
+        } else out += c;
+    }
+    return out + '"';
+}
+
+}  // namespace
+
 std::string Results::toJson() const {
     std::map<std::string, int> uses;
     for (const auto& e : entries_)
@@ -139,7 +159,13 @@ std::string Results::toJson() const {
         out << (first ? "\n  " : ",\n  ") << '"' << key << "\": " << value;
         first = false;
     };
-    for (const auto& [key, value] : texts_) emit(key.substr(key.find('.') + 1), '"' + value + '"');
+    // Texts by name too, prefixed by their section where two sections use one name (two warnings).
+    std::map<std::string, int> textUses;
+    for (const auto& [key, value] : texts_) ++textUses[key.substr(key.find('.') + 1)];
+    for (const auto& [key, value] : texts_) {
+        const std::string name = key.substr(key.find('.') + 1);
+        emit(textUses[name] > 1 ? key : name, jsonString(value));
+    }
     for (const auto& e : entries_) {
         if (!e.columns.empty()) continue;
         std::string key = uses[e.name] > 1 && e.section != "run" ? e.section + "." + e.name : e.name;
