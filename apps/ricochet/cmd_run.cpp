@@ -26,6 +26,8 @@ namespace fs = std::filesystem;
 
 volatile std::sig_atomic_t gSignals = 0;
 volatile std::sig_atomic_t gSignalNumber = 0;
+/// The running system's stop channel, for the signal handler (set before the handlers are installed).
+StopChannel* volatile gRunStop = nullptr;
 
 void onSignal(int number) {
     // First signal: finish the current event, save the state and the results. Second: leave at once, saying so
@@ -40,7 +42,7 @@ void onSignal(int number) {
     }
     gSignals = 1;
     gSignalNumber = number;
-    Scheduler::requestStop();
+    if (gRunStop) gRunStop->request();
 }
 
 /// Numbered snapshots <stem>.snapshot-<collisions>.xml.gz with matching partial results; keeps the last K
@@ -402,6 +404,7 @@ int run(const std::vector<std::string>& args) {
     removeStaleTemporaries(targets, snapshotStem + ".snapshot-", vm.count("quiet") > 0);
 
     Scheduler scheduler = startScheduler(*system, input);
+    gRunStop = &system->stop;
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     const bool quiet = vm.count("quiet") > 0;
@@ -429,7 +432,7 @@ int run(const std::vector<std::string>& args) {
             chunk.time = std::min(stop.time, nextSnapshotTime);
             scheduler.run(chunk, progress);
             const bool finished = scheduler.runCollisions() >= stop.collisions || system->simTime() >= stop.time;
-            if (Scheduler::stopRequested() || finished) break;
+            if (system->stop.requested() || finished) break;
             if (system->simTime() >= nextSnapshotTime) nextSnapshotTime = nextSnapshotAfter(nextSnapshotTime, everyTime);
             scheduler.exportEvents();
             Results partial;
@@ -445,7 +448,7 @@ int run(const std::vector<std::string>& args) {
 
     // A plugin that found the run cannot meaningfully go on (inelastic collapse) stopped it after a complete
     // event: the state is consistent and is saved for inspection like an interrupted one.
-    const std::string diagnosis = Scheduler::stopReason();
+    const std::string diagnosis = system->stop.reason();
     std::string statePath = output;
     if (statePath.empty() && (gSignals || !failure.empty() || !diagnosis.empty()))
         statePath = stem(input) + ".interrupted.xml.gz";

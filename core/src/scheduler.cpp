@@ -14,10 +14,8 @@
 namespace ricochet {
 
 namespace {
-volatile std::sig_atomic_t gStopRequested = 0;
 /// The least multiple of `step` above `n`.
 std::uint64_t nextMultiple(std::uint64_t n, std::uint64_t step) { return (n / step + 1) * step; }
-std::string gStopReason;
 using Clock = std::chrono::steady_clock;
 
 /// Whether the look-ahead spreads its requests (Scheduler::drainCandidatePrefetches): from a size of the
@@ -34,17 +32,8 @@ bool spreadsPrefetchesAt(std::size_t particles) {
 }
 }  // namespace
 
-void Scheduler::requestStop() { gStopRequested = 1; }
-bool Scheduler::stopRequested() { return gStopRequested != 0; }
-void Scheduler::requestStop(const std::string& reason) {
-    if (gStopReason.empty()) gStopReason = reason;  // the first diagnosis is the one that counts
-    gStopRequested = 1;
-}
-const std::string& Scheduler::stopReason() { return gStopReason; }
-
 Scheduler::Scheduler(System& system) : sys_(system) {
-    gStopRequested = 0;
-    gStopReason.clear();
+    sys_.stop.clear();
     if (!sys_.dynamics || !sys_.boundary || !sys_.interaction || !sys_.neighbourhood)
         throw InputError("a state needs a Dynamics, a Boundary, an Interaction and a Neighbourhood");
     if (const auto problems = runProblems(sys_); !problems.empty()) throw InputError(problems.front());
@@ -370,7 +359,7 @@ void Scheduler::checkStall() {
         nextSystem_ != SIZE_MAX && nextSystemTime_ <= queue_.time(i) ? "a system event (" + sys_.systemEvents[nextSystem_]->type() + ")"
         : kind == PendingEvent::Neighbourhood ? "a neighbourhood event (" + sys_.neighbourhood->type() + ") of particle " + std::to_string(i)
                                               : "a pair event of particle " + std::to_string(i);
-    requestStop("the run cannot advance: " + std::to_string(kStallEvents) + " events without a collision while the clock stood at t = " +
+    sys_.stop.request("the run cannot advance: " + std::to_string(kStallEvents) + " events without a collision while the clock stood at t = " +
                 formatDouble(time) + " (next: " + next + "); its times or positions are beyond what the clock resolves");
 }
 
@@ -403,7 +392,7 @@ void Scheduler::run(const StopCondition& stop, const std::function<void(const Pr
         progress(pr);
     };
 
-    while (!gStopRequested) {
+    while (!sys_.stop.requested()) {
         if (runCollisions_ >= target) break;
         const std::uint32_t i = queue_.top();
         const double particleTime = queue_.time(i);

@@ -12,7 +12,7 @@
 //    previous collision is elastic. tc = 0 (default) is off.
 //  - Inelastic-collapse detection: a particle with more than collapse_collisions consecutive collisions, each
 //    within collapse_window mean free times of its previous one, is reported (id, partner, position, time)
-//    and the run is stopped cleanly after that collision (Scheduler::requestStop(reason)); `ricochet run`
+//    and the run is stopped cleanly after that collision (System::stop, with the diagnosis); `ricochet run`
 //    saves the state and exits with status 4. With on_collapse = tc the run goes on instead: the TC model is
 //    switched on with tc = tc_fraction mean free times (the collision that found the collapse is complete,
 //    so the state is consistent), and the results record when. Collisions the TC model makes elastic do not
@@ -25,7 +25,6 @@
 #include "ricochet/registry.hpp"
 #include "ricochet/results.hpp"
 #include "ricochet/row_text.hpp"
-#include "ricochet/scheduler.hpp"
 #include "ricochet/system.hpp"
 #include "ricochet/text_util.hpp"
 #include "../simd_support.hpp"
@@ -247,7 +246,7 @@ private:
             << " mean free times) of the previous one. Remedies: run --on-collapse tc (the TC model from the"
             << " collapse on), Interaction.tc > 0 (e.g. 1e-4 of the mean free time), a larger alpha;"
             << " collapse_collisions = 0 turns detection off";
-        Scheduler::requestStop(out.str());
+        sys_.stop.request(out.str());
     }
 
     void addHistoryRows(ptree& element) const {

@@ -65,7 +65,7 @@ Outcome runFor(System& sys, std::uint64_t collisions) {
     Scheduler scheduler(sys);
     scheduler.run(test::collisions(collisions));
     out.collisions = scheduler.runCollisions();
-    out.stopped = Scheduler::stopReason();
+    out.stopped = sys.stop.reason();
     scheduler.report(out.results);
     scheduler.exportEvents();
     return out;
@@ -300,7 +300,7 @@ BOOST_AUTO_TEST_CASE(collision_rate_steady_over_a_long_strain) {
     };
     const double first = rateOver(0.1 * strain, 0.3 * strain);
     const double last = rateOver(0.8 * strain, strain);
-    BOOST_TEST(Scheduler::stopReason().empty());
+    BOOST_TEST(sys->stop.reason().empty());
     BOOST_TEST_MESSAGE("collisions per unit strain: " << first << " (strain 1e3-3e3), " << last << " (8e3-1e4); t = "
                                                       << sys->simTime() << ", local clock " << sys->now
                                                       << ", offset " << sys->boundary->offset(sys->now));

@@ -198,11 +198,25 @@ BOOST_AUTO_TEST_CASE(a_clock_that_stands_still_stops_the_run) {
     sys->systemEvents.push_back(std::make_unique<TickingEvent>(0.0));
     Scheduler scheduler(*sys);
     scheduler.run(test::collisions(1000));
-    BOOST_TEST(Scheduler::stopRequested());
-    BOOST_TEST(contains(Scheduler::stopReason(), "the run cannot advance"));
-    BOOST_TEST(contains(Scheduler::stopReason(), "a system event (Ticking)"));
+    BOOST_TEST(sys->stop.requested());
+    BOOST_TEST(contains(sys->stop.reason(), "the run cannot advance"));
+    BOOST_TEST(contains(sys->stop.reason(), "a system event (Ticking)"));
     BOOST_TEST(scheduler.runEvents() <= 3u * (1u << 20));
     BOOST_TEST(scheduler.runCollisions() == 0u);
+}
+
+BOOST_AUTO_TEST_CASE(a_stopped_run_does_not_stop_another_in_the_same_process) {
+    // Each System has its own stop channel: a run that stops (here, a stalled clock) leaves another alone.
+    auto stalled = test::lattice(3, 3, 3, 0.5);
+    stalled->systemEvents.push_back(std::make_unique<TickingEvent>(0.0));
+    auto healthy = test::lattice(3, 3, 3, 0.5);
+    Scheduler first(*stalled), second(*healthy);
+    first.run(test::collisions(1000));
+    BOOST_TEST(stalled->stop.requested());
+    second.run(test::collisions(1000));
+    BOOST_TEST(second.runCollisions() == 1000u);
+    BOOST_TEST(!healthy->stop.requested());
+    BOOST_TEST(contains(stalled->stop.reason(), "the run cannot advance"));
 }
 
 BOOST_AUTO_TEST_CASE(a_clock_that_moves_is_no_stall) {
@@ -213,7 +227,7 @@ BOOST_AUTO_TEST_CASE(a_clock_that_moves_is_no_stall) {
     StopCondition stop;
     stop.time = 0.005;
     scheduler.run(stop);
-    BOOST_TEST(!Scheduler::stopRequested());
+    BOOST_TEST(!sys->stop.requested());
     BOOST_TEST(scheduler.runEvents() > 3u * (1u << 20));
     BOOST_TEST(scheduler.runCollisions() == 0u);
 }

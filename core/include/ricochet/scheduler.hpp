@@ -52,15 +52,6 @@ public:
     void report(Results& results) const;
     /// Writes pending events back to the System so that a saved state continues exactly.
     void exportEvents();
-    /// Requests a graceful stop after the current event (safe to call from a signal handler).
-    static void requestStop();
-    static bool stopRequested();
-    /// Requests a stop from inside a run because it cannot meaningfully go on (e.g. a plugin detected
-    /// inelastic collapse): the current event completes, the run returns, the reason is kept for the caller.
-    /// Not for signal handlers (it copies a string).
-    static void requestStop(const std::string& reason);
-    /// Why the run was stopped by requestStop(reason); empty after a plain requestStop() or none.
-    static const std::string& stopReason();
 
     double wallSeconds() const { return wallSeconds_; }
     std::uint64_t runCollisions() const { return runCollisions_; }
@@ -85,7 +76,7 @@ private:
     void executeSystemEvent(std::size_t k);
     void updateNextSystemEvent();
     /// The stall guard, every kStallEvents events: if neither the clock nor the collision count has moved
-    /// since the previous look, the run cannot advance and is stopped with a diagnosis (requestStop).
+    /// since the previous look, the run cannot advance and is stopped with a diagnosis (System::stop).
     void checkStall();
 
     System& sys_;

@@ -4,6 +4,7 @@
 #include "ricochet/particle.hpp"
 #include "ricochet/plugin.hpp"
 
+#include <csignal>
 #include <memory>
 #include <random>
 #include <string>
@@ -22,6 +23,32 @@ struct PendingEvent {
     std::uint32_t partnerCount = 0;  ///< Pair: partner's count when predicted (lazy invalidation)
 };
 
+/// How a run is asked to stop after its current event: by a plugin that finds it cannot meaningfully go on
+/// (inelastic collapse, a clock that stands still), with a diagnosis, or by the program (a signal). Each
+/// System has its own, so that several simulations in one process do not stop each other; a plugin reaches
+/// it through the System it is handed.
+class StopChannel {
+public:
+    /// Safe in a signal handler: it only sets a flag.
+    void request() noexcept { requested_ = 1; }
+    /// With a diagnosis (copies a string: not for signal handlers); the first diagnosis is the one kept.
+    void request(const std::string& reason) {
+        if (reason_.empty()) reason_ = reason;
+        requested_ = 1;
+    }
+    bool requested() const noexcept { return requested_ != 0; }
+    /// Why a plugin stopped the run; empty after a plain request() or none.
+    const std::string& reason() const { return reason_; }
+    void clear() {
+        requested_ = 0;
+        reason_.clear();
+    }
+
+private:
+    volatile std::sig_atomic_t requested_ = 0;
+    std::string reason_;
+};
+
 class System {
 public:
     System();
@@ -30,6 +57,7 @@ public:
     System& operator=(const System&) = delete;
 
     LargeVector<Particle> particles;  ///< in huge pages once large (huge_pages.hpp): read at random
+    StopChannel stop;                 ///< a new Scheduler clears it
     std::vector<Species> species;
 
     std::unique_ptr<Dynamics> dynamics;
