@@ -11,10 +11,8 @@ set -euo pipefail
 R=$1
 SRC=$2
 C=$SRC/tests/bad_input
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$SRC/tests/support/cli_lib.sh"
+enter_scratch
 checksums() { find . -type f ! -name 'err.txt' ! -name 'out.txt' ! -name 'sums.*' -print0 | sort -z | xargs -0 sha256sum; }
 no_temporaries() { ! find . -name '*.tmp.*' | grep -q . || fail "temporary files left behind: $(find . -name '*.tmp.*')"; }
 
@@ -66,7 +64,7 @@ while IFS=$'\t' read -r name status rest; do
 done <"$C/cases.tsv"
 [ "$checked" -ge 490 ] || fail "only $checked command/file pairs checked: is cases.tsv complete?"
 # The unknown type's message lists every known one.
-grep -q "CollisionAngles, CollisionTimes, EnergyLoss, Shear, Thermo" <("$R" info "$C/unknown_output.xml" 2>&1 || true) ||
+grep -q "CollisionAngles, CollisionTimes, EnergyLoss, Profiles, Shear, Thermo, TimeSeries" <("$R" info "$C/unknown_output.xml" 2>&1 || true) ||
     fail "unknown output type: the known types are not listed"
 
 # A state naming a plugin library: info and check name it and load nothing (they run no code a state names);

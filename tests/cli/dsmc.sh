@@ -4,10 +4,8 @@
 # Usage: dsmc.sh <ricochet binary> <source dir>
 set -euo pipefail
 R=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$2/tests/support/cli_lib.sh"
+enter_scratch
 
 "$R" init --dsmc --samples 500 --density 0.9 --alpha 0.4 --shear-rate 1 --seed 3 -o dsmc.xml.gz >init.out
 grep -q "N = 500" init.out || fail "init: unexpected report: $(cat init.out)"

@@ -8,10 +8,8 @@
 # Usage: edit_continue.sh <ricochet binary> <source dir>
 set -euo pipefail
 R=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$2/tests/support/cli_lib.sh"
+enter_scratch
 
 common=(--cells 7,7,7 --density 0.7 --shear-rate 1)
 # At alpha = 0.7: to the steady state, then a measured stretch (the reference for "clearly different").

@@ -6,10 +6,8 @@
 # Usage: on_collapse.sh <ricochet binary> <source dir>
 set -euo pipefail
 R=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$2/tests/support/cli_lib.sh"
+enter_scratch
 
 "$R" init --cells 72,5,5 --density 1.0 --alpha 0.4 --shear-rate 1 --seed 1 -o s.xml.gz >/dev/null
 status=0; "$R" run s.xml.gz --collisions 200000 -o stop.xml.gz -q 2>stop.err || status=$?

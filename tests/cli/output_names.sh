@@ -5,10 +5,8 @@
 # Usage: output_names.sh <ricochet binary> <source dir>
 set -euo pipefail
 R=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$2/tests/support/cli_lib.sh"
+enter_scratch
 
 "$R" init --cells 3,3,3 --density 0.5 --seed 2 -o start.xml >/dev/null
 REFUSED_STATUS=2 refused "a second Thermo without a name" "'Thermo'" '<Output type="Thermo">' "name 'Thermo'" "name=" -- \

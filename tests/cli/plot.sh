@@ -6,10 +6,8 @@
 # Usage: plot.sh <ricochet binary> <source dir>
 set -euo pipefail
 R=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$2/tests/support/cli_lib.sh"
+enter_scratch
 
 "$R" init --cells 4,4,4 --density 0.5 --alpha 0.97 --seed 3 -o start.xml.gz >/dev/null
 "$R" run start.xml.gz --collisions 40000 -o end.xml.gz -q \

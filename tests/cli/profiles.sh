@@ -5,10 +5,8 @@
 # Usage: profiles.sh <ricochet binary> <source dir>
 set -euo pipefail
 R=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$2/tests/support/cli_lib.sh"
+enter_scratch
 
 "$R" init --cells 72,5,5 --density 0.9 --alpha 0.4 --shear-rate 1 --seed 1 -o s.xml.gz >/dev/null
 "$R" run s.xml.gz --collisions 500000 -o e.xml.gz -q

@@ -6,10 +6,8 @@
 # Usage: run_interruptions.sh <ricochet binary> <source dir>
 set -euo pipefail
 R=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$2/tests/support/cli_lib.sh"
+enter_scratch
 
 expect() {
     local status=$1 what=$2 got=0 words=()

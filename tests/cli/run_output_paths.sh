@@ -6,10 +6,8 @@
 # Usage: run_output_paths.sh <ricochet binary> <source dir>
 set -euo pipefail
 R=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$2/tests/support/cli_lib.sh"
+enter_scratch
 
 # expect STATUS DESCRIPTION WORD... -- command...: that exit status, one line on stderr naming every WORD.
 expect() {

@@ -3,10 +3,8 @@
 # Usage: safe_save.sh <ricochet binary> <source dir>
 set -euo pipefail
 R=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$2/tests/support/cli_lib.sh"
+enter_scratch
 status() { local rc=0; "$@" >/dev/null 2>err.txt || rc=$?; echo $rc; }
 no_temporaries() { ! ls -a "${1:-.}" | grep -q '\.tmp\.' || fail "temporary files left behind: $(ls -a "${1:-.}")"; }
 

@@ -9,10 +9,8 @@
 set -euo pipefail
 R=$1
 SRC=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$SRC/tests/support/cli_lib.sh"
+enter_scratch
 value() { /usr/bin/env python3 -c "import json,sys; v=json.load(open(sys.argv[1])).get(sys.argv[2]); print('null' if v is None else v)" "$@"; }
 
 "$R" init --cells 72,5,5 --density 0.9 --alpha 0.4 --shear-rate 1 --seed 1 -o s.xml.gz >/dev/null

@@ -7,10 +7,8 @@
 set -euo pipefail
 R=$1
 SRC=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$SRC/tests/support/cli_lib.sh"
+enter_scratch
 
 cp "$SRC/tests/data/paper_viscosity_subset.csv" reference.csv
 sweep_file() {  # sweep_file NAME DENSITIES EQUILIBRATE PRODUCTION SNAPSHOT

@@ -5,10 +5,8 @@
 # Usage: time_series.sh <ricochet binary> <source dir>
 set -euo pipefail
 R=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$2/tests/support/cli_lib.sh"
+enter_scratch
 
 "$R" init --cells 5,5,5 --density 0.5 --alpha 0.8 --shear-rate 1 --seed 4 -o s.xml.gz >/dev/null
 "$R" run s.xml.gz --collisions 50000 --add-output TimeSeries:file=ts.csv -o a.xml.gz --summary a.json -q

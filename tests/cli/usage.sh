@@ -4,10 +4,8 @@
 # Usage: usage.sh <ricochet binary> <source dir>
 set -euo pipefail
 R=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$2/tests/support/cli_lib.sh"
+enter_scratch
 
 # expect STATUS DESCRIPTION -- command...: exit status and a single non-empty line on stderr.
 expect() {

@@ -4,10 +4,8 @@
 # Usage: workflow.sh <ricochet binary> <source dir>
 set -euo pipefail
 R=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$2/tests/support/cli_lib.sh"
+enter_scratch
 
 "$R" init --cells 7,7,7 --density 0.5 --seed 1 -o start.xml.gz >init.out
 grep -q "N = 1372" init.out || fail "init: unexpected report: $(cat init.out)"

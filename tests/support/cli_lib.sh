@@ -2,6 +2,13 @@
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
+# enter_scratch: a new temporary folder as the working directory, removed when the script exits (sets T).
+enter_scratch() {
+    T=$(mktemp -d)
+    trap 'rm -rf "$T"' EXIT
+    cd "$T"
+}
+
 # refused DESCRIPTION WORD... -- command...: exit status 3, one line on stderr naming every WORD.
 refused() {
     local what=$1 got=0 words=()
