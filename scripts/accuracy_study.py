@@ -197,6 +197,19 @@ def errors_row(summary, point):
     return out
 
 
+TC_BIAS_HEADER = (
+    "## F. The TC model's bias where nothing collapses\n\n"
+    "`run --on-collapse tc` switches the TC model on with t_c = 10⁻⁴ mean free times. Where nothing collapses, "
+    "that t_c must not change the physics: at four cells of the study's grid (72×5×5, N = 7200), one state "
+    "equilibrated for 10⁶ collisions (`--equilibrate auto`) is continued for 2·10⁶ collisions with t_c = 0 and "
+    "with t_c = 10⁻⁴ t_mft. Command: `bash scripts/tc_bias.sh build` (about 30 s on the 2-core AMD EPYC machine of doc/performance.md, at the commit that last changed doc/data/tc_bias.md, `git log -1 doc/data/tc_bias.md`; its table is "
+    "kept in doc/data/tc_bias.md, which this section quotes).\n")
+TC_BIAS_FOOTER = (
+    "The two agree within their block errors at every cell (|difference| ≤ 2.3 of the combined error, with no "
+    "common sign), so the TC switch leaves the viscosity as it is; its bias grows only for t_c ≳ 3·10⁻⁴ t_mft "
+    "(section E).\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--ricochet", default=os.path.join(ROOT, "build", "apps", "ricochet"))
@@ -398,6 +411,12 @@ def main():
         w("")
         w(NOT_STEADY + " The t_c = 0 run (same start, same length) is the control; doc/validation.md has "
           "η* = 0.6395 ± 0.003 at this point after a longer equilibration.\n")
+
+    tcBias = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "doc", "data", "tc_bias.md")
+    if os.path.exists(tcBias):
+        w(TC_BIAS_HEADER)
+        w(open(tcBias).read().rstrip("\n") + "\n")
+        w(TC_BIAS_FOOTER)
 
     if mdA or dsA:
         w("## Recommendation: the cheapest run for a target accuracy of η*\n")

@@ -90,8 +90,8 @@ constexpr long long kMaxCollisions = 1'000'000'000'000'000LL;
 /// Options that would make a run that cannot advance or end: a message naming the option and the value, or
 /// nothing. `now` is the state's simulated time.
 std::optional<std::string> refuseStalledRun(const po::variables_map& vm, double now) {
-    if (vm.count("collisions") && vm["collisions"].as<long long>() > kMaxCollisions)
-        return "--collisions " + std::to_string(vm["collisions"].as<long long>()) +
+    if (vm.count("collisions") && vm["collisions"].as<Count>().value > kMaxCollisions)
+        return "--collisions " + std::to_string(vm["collisions"].as<Count>().value) +
                ": more than 10^15 collisions in one run (run in pieces)";
     if (vm.count("time") && !std::isfinite(vm["time"].as<double>()))
         return "--time " + formatDouble(vm["time"].as<double>()) + ": must be a finite time";
@@ -320,7 +320,7 @@ int run(const std::vector<std::string>& args) {
     options.add_options()
         ("help,h", "show this help")
         ("input", po::value<std::string>()->required(), "state file to continue (positional)")
-        ("collisions,n", po::value<long long>(), "stop after this many collisions")
+        ("collisions,n", po::value<Count>(), "stop after this many collisions (1e6 notation accepted)")
         ("time,t", po::value<double>(), "stop at this simulated time (absolute)")
         ("output,o", po::value<std::string>(), "write the final state here")
         ("results,r", po::value<std::string>(), "results file (XML); default: <output or input>.results.xml")
@@ -334,7 +334,7 @@ int run(const std::vector<std::string>& args) {
         ("on-collapse", po::value<std::string>(),
          "stop (the default): a detected inelastic collapse stops the run; tc[:FRACTION]: the TC model is switched "
          "on with tc = FRACTION mean free times (default 1e-4) and the run goes on")
-        ("snapshot-every-collisions", po::value<long long>(), "write a numbered state and partial results every N collisions")
+        ("snapshot-every-collisions", po::value<Count>(), "write a numbered state and partial results every N collisions")
         ("snapshot-every-time", po::value<double>(), "... and/or every T of simulated time")
         ("keep", po::value<int>(), "keep only the last K snapshots (K >= 1)")
         ("force", "let outputs (CSV files, a trajectory) replace existing files of theirs")
@@ -363,12 +363,15 @@ int run(const std::vector<std::string>& args) {
     bool discardTransient = false;
     if (vm.count("equilibrate") && !parseEquilibrate(vm["equilibrate"].as<std::string>(), equilibration, discardTransient))
         return kUsage;
-    for (const char* name : {"collisions", "seed", "snapshot-every-collisions"})
-        if (vm.count(name) && vm[name].as<long long>() < (std::string(name) == "seed" ? 0 : 1)) {
-            std::fprintf(stderr, "ricochet run: --%s %lld: must be %s\n", name, vm[name].as<long long>(),
-                         std::string(name) == "seed" ? "non-negative" : "positive");
+    for (const char* name : {"collisions", "snapshot-every-collisions"})
+        if (vm.count(name) && vm[name].as<Count>().value < 1) {
+            std::fprintf(stderr, "ricochet run: --%s %lld: must be positive\n", name, vm[name].as<Count>().value);
             return kUsage;
         }
+    if (vm.count("seed") && vm["seed"].as<long long>() < 0) {
+        std::fprintf(stderr, "ricochet run: --seed %lld: must be non-negative\n", vm["seed"].as<long long>());
+        return kUsage;
+    }
     if (vm.count("seed")) system->reseed(std::uint64_t(vm["seed"].as<long long>()));
     const std::size_t loadedOutputs = system->outputs.size();
     if (vm.count("add-output"))
@@ -376,7 +379,7 @@ int run(const std::vector<std::string>& args) {
 
     StopCondition stop;
     stop.discardTransient = discardTransient;
-    if (vm.count("collisions")) stop.collisions = std::uint64_t(vm["collisions"].as<long long>());
+    if (vm.count("collisions")) stop.collisions = std::uint64_t(vm["collisions"].as<Count>().value);
     if (vm.count("time")) {
         stop.time = vm["time"].as<double>();
         if (!(stop.time > system->simTime())) {
@@ -415,7 +418,7 @@ int run(const std::vector<std::string>& args) {
     // Snapshots: the run proceeds in chunks that end at each snapshot; stopping and going on inside one
     // scheduler changes nothing, so every snapshot is exactly the state an uninterrupted run passes through.
     Snapshots snapshots(snapshotStem, vm.count("keep") ? vm["keep"].as<int>() : 0);
-    const std::uint64_t everyCollisions = vm.count("snapshot-every-collisions") ? std::uint64_t(vm["snapshot-every-collisions"].as<long long>()) : 0;
+    const std::uint64_t everyCollisions = vm.count("snapshot-every-collisions") ? std::uint64_t(vm["snapshot-every-collisions"].as<Count>().value) : 0;
     const double everyTime = vm.count("snapshot-every-time") ? vm["snapshot-every-time"].as<double>() : 0;
     std::string failure;
     try {

@@ -4,6 +4,8 @@
 
 #include <boost/program_options.hpp>
 
+#include <climits>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -13,6 +15,38 @@
 namespace ricochet::cli {
 
 namespace po = boost::program_options;
+
+/// A count of collisions on the command line: a whole number, also in floating-point notation (1e6, 2.5e5),
+/// as sweep files write run lengths.
+struct Count {
+    long long value = 0;
+};
+
+/// Boost.ProgramOptions' hook for Count: an exact integer, or "invalid option value".
+inline void validate(boost::any& out, const std::vector<std::string>& values, Count*, int) {
+    po::validators::check_first_occurrence(out);
+    const std::string& text = po::validators::get_single_string(values);
+    std::size_t used = 0;
+    try {  // an integer as written, to the last digit
+        const long long n = std::stoll(text, &used);
+        if (used == text.size()) {
+            out = Count{n};
+            return;
+        }
+    } catch (const std::out_of_range&) {
+        out = Count{text[0] == '-' ? LLONG_MIN : LLONG_MAX};  // far beyond any limit: refused as such later
+        return;
+    } catch (const std::exception&) {
+    }
+    double x = 0;
+    try {
+        x = std::stod(text, &used);
+    } catch (const std::exception&) {
+        throw po::invalid_option_value(text);
+    }
+    if (used != text.size() || x != std::floor(x)) throw po::invalid_option_value(text);
+    out = Count{std::abs(x) < 9e18 ? (long long)x : (x < 0 ? LLONG_MIN : LLONG_MAX)};
+}
 
 /// Options of every command that can name a plugin: plugin libraries to load first (doc/writing-plugins.md).
 inline po::options_description pluginLibraryOptions() {

@@ -14,7 +14,7 @@ enter_scratch
 value() { /usr/bin/env python3 -c "import json,sys; v=json.load(open(sys.argv[1])).get(sys.argv[2]); print('null' if v is None else v)" "$@"; }
 
 "$R" init --cells 72,5,5 --density 0.9 --alpha 0.4 --shear-rate 1 --seed 1 -o s.xml.gz >/dev/null
-"$R" run s.xml.gz --collisions 1000000 --summary plain.json -q
+"$R" run s.xml.gz --collisions 1e6 --summary plain.json -q  # 1e6 notation, as sweep files write it
 [ "$(value plain.json steady_state)" = 0 ] || fail "a run from init is called steady: $(cat plain.json)"
 [ "$(value plain.json viscosity_stress)" = null ] || fail "a transient's viscosity is reported"
 grep -q "start-up transient" plain.json || fail "no word of the start-up: $(grep warning plain.json)"
