@@ -130,6 +130,18 @@ std::vector<std::string> runProblems(const System& sys) {
     return problems;
 }
 
+/// For an overlap at the clock's time: which of the pair is stored at an earlier time and was moved on to now
+/// (a wrong particle time shows as an overlap there).
+std::string overlapTimeNote(const System& sys, std::uint32_t i, std::uint32_t j) {
+    for (std::uint32_t k : {i, j}) {
+        const Particle& p = sys.particles[k];
+        if (p.t != sys.now)
+            return " at the clock's time now = " + formatDouble(sys.now) + ", to which particle " + std::to_string(k) +
+                   " is moved from its own time t = " + formatDouble(p.t) + " (is that time right?)";
+    }
+    return "";
+}
+
 std::vector<std::string> checkState(const System& sys, double overlapTolerance) {
     std::vector<std::string> problems = runProblems(sys);
     const Vec3 L = sys.boundary->length();
@@ -147,7 +159,7 @@ std::vector<std::string> checkState(const System& sys, double overlapTolerance) 
     for (const auto& o : findOverlaps(sys, overlapTolerance))
         problems.push_back("<Particles>: particles " + std::to_string(o.i) + " and " + std::to_string(o.j) +
                            " overlap by " + formatDouble(o.depth) + " (tolerance " + formatDouble(overlapTolerance) +
-                           " of the contact distance)");
+                           " of the contact distance)" + overlapTimeNote(sys, o.i, o.j));
     return problems;
 }
 

@@ -737,18 +737,6 @@ void addPluginFromTree(System& system, const std::string& kind, const ptree& ele
 
 namespace {
 
-/// For an overlap at the clock's time: which of the pair is stored at an earlier time and was moved on to now
-/// (a wrong particle time shows as an overlap there).
-std::string movedSince(const System& sys, std::uint32_t i, std::uint32_t j) {
-    for (std::uint32_t k : {i, j}) {
-        const Particle& p = sys.particles[k];
-        if (p.t != sys.now)
-            return " at the clock's time now = " + formatDouble(sys.now) + ", to which particle " + std::to_string(k) +
-                   " is moved from its own time t = " + formatDouble(p.t) + " (is that time right?)";
-    }
-    return "";
-}
-
 /// What a run cannot start from: particles outside the box, particle times the clock has not reached or has
 /// long passed, overlapping spheres. Only for states whose particles move (not DSMC velocity samples).
 void checkLoadedPhysics(const System& sys, const std::string& at) {
@@ -784,7 +772,7 @@ void checkLoadedPhysics(const System& sys, const std::string& at) {
             const Overlap& o = overlaps.front();
             throw InputError(at + "<Particles>: particles " + std::to_string(o.i) + " and " + std::to_string(o.j) +
                              " overlap by " + formatDouble(o.depth) + " (contact distance " +
-                             formatDouble(0.5 * (sys.diameter(o.i) + sys.diameter(o.j))) + ")" + movedSince(sys, o.i, o.j));
+                             formatDouble(0.5 * (sys.diameter(o.i) + sys.diameter(o.j))) + ")" + overlapTimeNote(sys, o.i, o.j));
         }
     }
 }

@@ -297,7 +297,7 @@ def cases():
     add("collisions_2p64.xml", replace(V, 'collisions="0"', 'collisions="18446744073709551615"'), "collisions",
         "out of range")
     add("particle_time_minus3.xml", particle_row(V, 1, 8, "-3"), "particles 1 and 15 overlap", "particle 1 is moved",
-        "t = -3", "@run,info,edit")
+        "t = -3")
 
     # Physics that is valid value by value and wrong as a whole; runs that cannot advance.
     def sheared(text, rate="1", offset="0", dynamics="SLLOD"):

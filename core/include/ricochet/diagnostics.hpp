@@ -30,4 +30,8 @@ std::vector<std::string> runProblems(const System& system);
 /// Every physical problem of a loaded state, one line each (empty: none); runProblems among them.
 std::vector<std::string> checkState(const System& system, double overlapTolerance);
 
+/// For an overlap found at the clock's time: which of the pair was moved there from a time of its own, in words
+/// (a wrong particle time shows as an overlap); empty when both are at the clock's time.
+std::string overlapTimeNote(const System& system, std::uint32_t i, std::uint32_t j);
+
 }  // namespace ricochet
