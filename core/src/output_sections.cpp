@@ -19,6 +19,7 @@ public:
     }
     void onRebase(double shift) override { inner_->onRebase(shift); }
     unsigned hooks() const override { return inner_->hooks(); }
+    void prefetch(std::uint32_t i) const override { inner_->prefetch(i); }
     void onRunStart(double now, const RunInfo& info) override { inner_->onRunStart(now, info); }
     void onCollision(const CollisionRecord& record) override { inner_->onCollision(record); }
     double sampleInterval() const override { return inner_->sampleInterval(); }

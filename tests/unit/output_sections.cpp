@@ -127,3 +127,36 @@ BOOST_AUTO_TEST_CASE(the_name_is_saved_and_loaded) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+namespace {
+
+/// Counts the look-ahead's prefetch hints it is given.
+class CountingPrefetches final : public Output {
+public:
+    static const PluginSchema& describe() {
+        static const PluginSchema schema = PluginSchema("Output", "CountingPrefetches", "test");
+        return schema;
+    }
+    const PluginSchema& schema() const override { return describe(); }
+    void save(ConfigWriter&) const override {}
+    unsigned hooks() const override { return Prefetches; }
+    void prefetch(std::uint32_t) const override { ++calls; }
+    void onRunEnd(double, Results&) override {}
+    mutable int calls = 0;
+};
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(output_sections_prefetch)
+
+BOOST_AUTO_TEST_CASE(a_named_output_is_handed_the_prefetch_hints) {
+    auto inner = std::make_unique<CountingPrefetches>();
+    const CountingPrefetches& counting = *inner;
+    auto named = withSectionName(std::move(inner), "Other");
+    BOOST_TEST(named->hooks() == unsigned(Output::Prefetches));
+    named->prefetch(3);
+    named->prefetch(4);
+    BOOST_TEST(counting.calls == 2);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
