@@ -9,16 +9,6 @@ R=$1
 source "$2/tests/support/cli_lib.sh"
 enter_scratch
 
-expect() {
-    local status=$1 what=$2 got=0 words=()
-    shift 2
-    while [ "$1" != "--" ]; do words+=("$1"); shift; done
-    shift
-    timeout 60 "$@" >out.txt 2>err.txt || got=$?
-    [ "$got" -eq "$status" ] || { cat out.txt err.txt >&2; fail "$what: exit status $got, expected $status"; }
-    [ "$(wc -l <err.txt)" -eq 1 ] || { cat err.txt >&2; fail "$what: not a one-line error"; }
-    for w in "${words[@]}"; do grep -qF -- "$w" err.txt || { cat err.txt >&2; fail "$what: the message does not name '$w'"; }; done
-}
 # wait_for_handler PID: until the process has its SIGINT handler (0x2 in SigCgt), so that a loaded machine
 # does not deliver the signal before `run` has set it up.
 wait_for_handler() {

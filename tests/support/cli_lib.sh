@@ -9,13 +9,21 @@ enter_scratch() {
     cd "$T"
 }
 
+# expect STATUS DESCRIPTION WORD... -- command...: that exit status within 60 s, one line on stderr naming
+# every WORD.
+expect() {
+    local status=$1
+    shift
+    REFUSED_STATUS=$status refused "$@"
+}
+
 # refused DESCRIPTION WORD... -- command...: exit status 3, one line on stderr naming every WORD.
 refused() {
     local what=$1 got=0 words=()
     shift
     while [ "$1" != "--" ]; do words+=("$1"); shift; done
     shift
-    "$@" >out.txt 2>err.txt || got=$?
+    timeout 60 "$@" >out.txt 2>err.txt || got=$?
     local status=${REFUSED_STATUS:-3}  # 3, a bad input file; REFUSED_STATUS=2 for a mistake on the command line
     [ "$got" -eq "$status" ] || { cat out.txt err.txt >&2; fail "$what: exit status $got, expected $status"; }
     [ "$(wc -l <err.txt)" -eq 1 ] || { cat err.txt >&2; fail "$what: not a one-line error"; }
