@@ -128,8 +128,37 @@ double statisticalInefficiency(const double* x, std::size_t n) {
     return std::max(1.0, g);
 }
 
+namespace {
+
+/// Long series are judged on means of `factor` neighbouring blocks, so that the judgement's cost (quadratic
+/// in the length where blocks are correlated) stays bounded however long the run: at most kJudgedBlocks.
+constexpr std::size_t kJudgedBlocks = 1024;
+
+std::size_t coarseningFactor(std::size_t blocks) { return (blocks + kJudgedBlocks - 1) / kJudgedBlocks; }
+
+std::vector<double> coarsen(const std::vector<double>& x, std::size_t factor) {
+    if (factor <= 1) return x;
+    std::vector<double> out;
+    for (std::size_t k = 0; k < x.size(); k += factor) {
+        const std::size_t end = std::min(x.size(), k + factor);
+        out.push_back(meanOf(x.data() + k, end - k));
+    }
+    return out;
+}
+
+/// A judgement of the coarsened series in units of the original blocks.
+Stationarity inBlocks(Stationarity s, std::size_t factor, std::size_t blocks) {
+    s.start = std::min(blocks, s.start * factor);
+    s.blocks = blocks;
+    return s;
+}
+
+}  // namespace
+
 Stationarity judgeStationarity(const std::vector<double>& series, const StationarityOptions& options) {
-    return judgeFrom(series, series.size() >= options.minBlocks ? detectStart(series) : 0, options);
+    const std::size_t factor = coarseningFactor(series.size());
+    const std::vector<double> x = coarsen(series, factor);
+    return inBlocks(judgeFrom(x, x.size() >= options.minBlocks ? detectStart(x) : 0, options), factor, series.size());
 }
 
 bool JointStationarity::steady(bool includesTransient) const {
@@ -179,9 +208,17 @@ std::string JointStationarity::reason(const std::vector<std::string>& names, boo
 JointStationarity judgeStationarity(const std::vector<std::vector<double>>& series,
                                     const StationarityOptions& options) {
     JointStationarity joint;
-    for (const auto& x : series)
-        if (x.size() >= options.minBlocks) joint.start = std::max(joint.start, detectStart(x));
-    for (const auto& x : series) joint.each.push_back(judgeFrom(x, joint.start, options));
+    std::size_t longest = 0;
+    for (const auto& x : series) longest = std::max(longest, x.size());
+    const std::size_t factor = coarseningFactor(longest);
+    std::vector<std::vector<double>> coarse;
+    for (const auto& x : series) coarse.push_back(coarsen(x, factor));
+    std::size_t start = 0;
+    for (const auto& x : coarse)
+        if (x.size() >= options.minBlocks) start = std::max(start, detectStart(x));
+    for (std::size_t k = 0; k < coarse.size(); ++k)
+        joint.each.push_back(inBlocks(judgeFrom(coarse[k], start, options), factor, series[k].size()));
+    joint.start = std::min(longest, start * factor);
     return joint;
 }
 

@@ -12,12 +12,11 @@
 # Usage: shear_edit.sh <ricochet binary> <source dir>
 set -euo pipefail
 R=$1 src=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-cd "$T"
 source "$src/tests/support/cli_lib.sh"
-# expect STATUS DESCRIPTION -- command...: the exit status; stdout in out.txt, stderr in err.txt.
-expect() {
+enter_scratch
+# exits STATUS DESCRIPTION -- command...: the exit status; stdout in out.txt, stderr in err.txt (what the
+# message says is checked after).
+exits() {
     local want=$1 what=$2
     shift 3
     local got=0
@@ -51,69 +50,69 @@ same_number() { python3 -c "import sys; a, b = float(sys.argv[1]), float(sys.arg
 "$R" run a.xml.gz --collisions 200000 -o b.xml.gz -q
 # The offset kept at the time origin (what the edit did before): the images jump, and check sees it.
 zcat b.xml.gz | sed 's/shear_rate="1"/shear_rate="2"/' | gzip >jumped.xml.gz
-expect 3 "check of the jumped state" -- "$R" check jumped.xml.gz
+exits 3 "check of the jumped state" -- "$R" check jumped.xml.gz
 says "overlap by" "check of the jumped state" out.txt
 [ "$(grep -c "overlap by" out.txt)" -ge 5 ] || fail "check finds only $(grep -c "overlap by" out.txt) overlaps in the jumped state"
-expect 3 "run of the jumped state" -- "$R" run jumped.xml.gz --collisions 10 -q
+exits 3 "run of the jumped state" -- "$R" run jumped.xml.gz --collisions 10 -q
 says "overlap by" "run of the jumped state"
 
-expect 0 "edit --set Boundary.shear_rate=2" -- "$R" edit b.xml.gz -o c.xml.gz --set Boundary.shear_rate=2
+exits 0 "edit --set Boundary.shear_rate=2" -- "$R" edit b.xml.gz -o c.xml.gz --set Boundary.shear_rate=2
 says "images where they are now" "edit --set Boundary.shear_rate=2" out.txt
 [ "$(offset_now b.xml.gz)" = "$(offset_now c.xml.gz)" ] || fail "the offset now moved: $(offset_now b.xml.gz) -> $(offset_now c.xml.gz)"
 same_number "$(temperature b.xml.gz)" "$(temperature c.xml.gz)" 1e-9 "temperature across the rate change"
-expect 0 "check after the rate change" -- "$R" check c.xml.gz
+exits 0 "check after the rate change" -- "$R" check c.xml.gz
 "$R" run c.xml.gz --collisions 20000 -o d.xml.gz -q
-expect 0 "check after running on" -- "$R" check d.xml.gz
+exits 0 "check after running on" -- "$R" check d.xml.gz
 
-expect 0 "edit --shear-rate 3" -- "$R" edit b.xml.gz -o e.xml.gz --shear-rate 3
+exits 0 "edit --shear-rate 3" -- "$R" edit b.xml.gz -o e.xml.gz --shear-rate 3
 [ "$(offset_now b.xml.gz)" = "$(offset_now e.xml.gz)" ] || fail "--shear-rate 3: the offset now moved"
 p=$(plugins e.xml.gz)
 [[ "$p" == *"shear_rate=3"* && "$p" == *"SLLOD"* && "$p" == *"Shear ("* ]] || fail "--shear-rate 3 on a sheared state gave $p"
 [ "$(plugins e.xml.gz | sed 's/boundary *LeesEdwards ([^)]*)//')" = "$(plugins b.xml.gz | sed 's/boundary *LeesEdwards ([^)]*)//')" ] ||
     fail "--shear-rate 3 on a sheared state changed more than the boundary: $p"
-expect 0 "check after --shear-rate 3" -- "$R" check e.xml.gz
+exits 0 "check after --shear-rate 3" -- "$R" check e.xml.gz
 
 # Temperatures are those of the peculiar velocities, so a rescaled sheared state has the temperature asked.
-expect 0 "--rescale-temperature 2 under shear" -- "$R" edit b.xml.gz -o r.xml.gz --rescale-temperature 2
+exits 0 "--rescale-temperature 2 under shear" -- "$R" edit b.xml.gz -o r.xml.gz --rescale-temperature 2
 same_number 2 "$(temperature r.xml.gz)" 1e-12 "temperature after --rescale-temperature 2 under shear"
 # --reset-time moves every stored time with the clock: the images stay, and so does the DSMC step (below).
-expect 0 "--reset-time under shear" -- "$R" edit b.xml.gz -o rt.xml.gz --reset-time
+exits 0 "--reset-time under shear" -- "$R" edit b.xml.gz -o rt.xml.gz --reset-time
 [ "$(offset_now b.xml.gz)" = "$(offset_now rt.xml.gz)" ] || fail "--reset-time moved the images"
 
 # --- Stopping the shear: only where the images line up. ------------------------------------------------------
-expect 2 "--shear-rate 0 with displaced images" -- "$R" edit b.xml.gz -o f.xml.gz --shear-rate 0
+exits 2 "--shear-rate 0 with displaced images" -- "$R" edit b.xml.gz -o f.xml.gz --shear-rate 0
 says "line up at t =" "--shear-rate 0 with displaced images"
 [ ! -e f.xml.gz ] || fail "a refused edit wrote its output"
 t_line=$(sed -n 's/.*line up at t = \([^:]*\):.*/\1/p' err.txt)
 "$R" run b.xml.gz --time "$t_line" -o g.xml.gz -q
-expect 0 "--shear-rate 0 where the images line up" -- "$R" edit g.xml.gz -o h.xml.gz --shear-rate 0
+exits 0 "--shear-rate 0 where the images line up" -- "$R" edit g.xml.gz -o h.xml.gz --shear-rate 0
 p=$(plugins h.xml.gz)
 [[ "$p" == *"Newtonian"* && "$p" == *"Periodic"* && "$p" == *"Thermo"* && "$p" != *"Shear"* ]] || fail "--shear-rate 0 gave $p"
 same_number "$(temperature g.xml.gz)" "$(temperature h.xml.gz)" 1e-9 "temperature across --shear-rate 0"
-expect 0 "check after --shear-rate 0" -- "$R" check h.xml.gz
+exits 0 "check after --shear-rate 0" -- "$R" check h.xml.gz
 "$R" run h.xml.gz --collisions 20000 -o i.xml.gz -q
-expect 0 "check after running unsheared" -- "$R" check i.xml.gz
+exits 0 "check after running unsheared" -- "$R" check i.xml.gz
 
 # --- Starting a shear: everything init would choose. ----------------------------------------------------------
 "$R" init --cells 4,4,4 --density 0.5 --seed 3 -o p.xml.gz >/dev/null
 "$R" run p.xml.gz --collisions 5000 -o p2.xml.gz -q
-expect 0 "--shear-rate 0.5 from rest" -- "$R" edit p2.xml.gz -o s.xml.gz --shear-rate 0.5
+exits 0 "--shear-rate 0.5 from rest" -- "$R" edit p2.xml.gz -o s.xml.gz --shear-rate 0.5
 "$R" init --cells 4,4,4 --density 0.5 --seed 3 --shear-rate 0.5 -o fresh.xml.gz >/dev/null
 [ "$(plugins s.xml.gz)" = "$(plugins fresh.xml.gz)" ] || fail "--shear-rate 0.5: $(plugins s.xml.gz), init chooses $(plugins fresh.xml.gz)"
 same_number "$(temperature p2.xml.gz)" "$(temperature s.xml.gz)" 1e-9 "temperature across --shear-rate 0.5"
 "$R" run s.xml.gz --collisions 20000 -o s2.xml.gz -q
-expect 0 "check after shearing a state at rest" -- "$R" check s2.xml.gz
+exits 0 "check after shearing a state at rest" -- "$R" check s2.xml.gz
 
 # --- Velocity samples (DSMC): the rate is the dynamics'. ----------------------------------------------------------
 "$R" init --dsmc --samples 256 --density 0.5 --alpha 0.9 --shear-rate 1 -o m.xml.gz >/dev/null
 "$R" run m.xml.gz --collisions 3000 -o m2.xml.gz -q
-expect 0 "--shear-rate 2 on DSMC" -- "$R" edit m2.xml.gz -o m3.xml.gz --shear-rate 2
+exits 0 "--shear-rate 2 on DSMC" -- "$R" edit m2.xml.gz -o m3.xml.gz --shear-rate 2
 [[ "$(plugins m3.xml.gz)" == *"ShearedSamples (shear_rate=2)"* ]] || fail "DSMC --shear-rate 2 gave $(plugins m3.xml.gz)"
 same_number "$(temperature m2.xml.gz)" "$(temperature m3.xml.gz)" 1e-12 "DSMC temperature across --shear-rate 2"
-expect 0 "--shear-rate 0 on DSMC" -- "$R" edit m2.xml.gz -o m4.xml.gz --shear-rate 0
+exits 0 "--shear-rate 0 on DSMC" -- "$R" edit m2.xml.gz -o m4.xml.gz --shear-rate 0
 [[ "$(plugins m4.xml.gz)" == *"Thermo"* ]] || fail "DSMC --shear-rate 0 kept $(plugins m4.xml.gz)"
 "$R" run m4.xml.gz --collisions 3000 -q
-expect 0 "--reset-time on DSMC" -- "$R" edit m2.xml.gz -o m5.xml.gz --reset-time
+exits 0 "--reset-time on DSMC" -- "$R" edit m2.xml.gz -o m5.xml.gz --reset-time
 python3 - m5.xml.gz <<'PY' || fail "--reset-time left the DSMC step behind the clock: $(zcat m5.xml.gz | grep -o '<SystemEvent [^>]*>')"
 import gzip, re, sys
 e = re.search(r"<SystemEvent [^>]*>", gzip.open(sys.argv[1], "rt").read()).group(0)
@@ -121,17 +120,17 @@ sys.exit(not 0 <= float(re.search(r'next_time="([^"]*)"', e).group(1)) <= float(
 PY
 
 # --- A sliding box with dynamics that do not shear with it. ---------------------------------------------------------
-expect 2 "--add-plugin LeesEdwards alone" -- "$R" edit p2.xml.gz -o x.xml.gz --add-plugin LeesEdwards:shear_rate=1
+exits 2 "--add-plugin LeesEdwards alone" -- "$R" edit p2.xml.gz -o x.xml.gz --add-plugin LeesEdwards:shear_rate=1
 says "--shear-rate 1" "--add-plugin LeesEdwards alone"
 [ ! -e x.xml.gz ] || fail "an inconsistent edit wrote its output"
 zcat b.xml.gz | sed 's/<Dynamics type="SLLOD"\/>/<Dynamics type="Newtonian"\/>/; s/<Output type="Shear"[^>]*>/<Output type="Thermo"\/>/' >newtonian.xml
 grep -q 'type="Newtonian"' newtonian.xml || fail "could not write the Newtonian state"
-expect 3 "check of Newtonian in a sliding box" -- "$R" check newtonian.xml
+exits 3 "check of Newtonian in a sliding box" -- "$R" check newtonian.xml
 says "--shear-rate 1" "check of Newtonian in a sliding box" out.txt
-expect 3 "run of Newtonian in a sliding box" -- "$R" run newtonian.xml --collisions 100 -q
+exits 3 "run of Newtonian in a sliding box" -- "$R" run newtonian.xml --collisions 100 -q
 says "--shear-rate 1" "run of Newtonian in a sliding box"
-expect 0 "--shear-rate repairs it" -- "$R" edit newtonian.xml -o repaired.xml.gz --shear-rate 1
-expect 0 "check of the repaired state" -- "$R" check repaired.xml.gz
+exits 0 "--shear-rate repairs it" -- "$R" edit newtonian.xml -o repaired.xml.gz --shear-rate 1
+exits 0 "check of the repaired state" -- "$R" check repaired.xml.gz
 
 # --- Runs that cannot advance. -------------------------------------------------------------------------------------
 python3 - p.xml.gz slow.xml <<'PY'
@@ -147,12 +146,12 @@ for line in rows.split("\n"):
     out.append(" ".join(f))
 open(sys.argv[2], "w").write(head + "<Particles" + tag + ">" + "\n".join(out) + "</Particles>" + tail)
 PY
-expect 3 "run with every speed 1e-300" -- "$R" run slow.xml --collisions 10 -q
+exits 3 "run with every speed 1e-300" -- "$R" run slow.xml --collisions 10 -q
 says "below 1e-100" "run with every speed 1e-300"
-expect 3 "check with every speed 1e-300" -- "$R" check slow.xml
-expect 0 "edit repairs every speed 1e-300" -- "$R" edit slow.xml -o fast.xml.gz --rescale-temperature 1
+exits 3 "check with every speed 1e-300" -- "$R" check slow.xml
+exits 0 "edit repairs every speed 1e-300" -- "$R" edit slow.xml -o fast.xml.gz --rescale-temperature 1
 same_number 1 "$(temperature fast.xml.gz)" 1e-9 "temperature after rescaling speeds of 1e-300"
-expect 0 "check after rescaling speeds of 1e-300" -- "$R" check fast.xml.gz
+exits 0 "check after rescaling speeds of 1e-300" -- "$R" check fast.xml.gz
 
 # Event times of 1e300: the clock jumps there and stands still; the run stops with a diagnosis (or the load
 # refuses the events up front), and the good -o file is never replaced by a state the loader would refuse.
@@ -179,10 +178,10 @@ case $got in
         says "the run cannot advance" "run with events at 1e300"
         if [ -e good.invalid.xml.gz ]; then
             says "good.invalid.xml.gz" "run with events at 1e300"
-            expect 3 "load of the state kept beside" -- "$R" check good.invalid.xml.gz
+            exits 3 "load of the state kept beside" -- "$R" check good.invalid.xml.gz
             echo "$sum" | sha256sum -c --quiet || fail "the good -o file was replaced by a state the loader refuses"
         else
-            expect 0 "check of the state saved after the stall" -- "$R" check good.xml.gz
+            exits 0 "check of the state saved after the stall" -- "$R" check good.xml.gz
         fi
         ;;
     *) cat err.txt >&2; fail "run with events at 1e300: exit status $got" ;;

@@ -4,6 +4,7 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -123,6 +124,24 @@ BOOST_AUTO_TEST_CASE(joint_window_starts_at_the_latest_start) {
     BOOST_TEST(!joint.steady(true));
     BOOST_TEST(joint.steady(false));
     BOOST_TEST(joint.reason({"temperature", "pressure"}, true).find("pressure") != std::string::npos);
+}
+
+BOOST_AUTO_TEST_CASE(long_series_are_judged_in_bounded_time_with_the_same_answer) {
+    // 100 000 correlated blocks (a run of 10^9 collisions at N = 2000) with a start-up in the first 2 %:
+    // judged on means of neighbouring blocks, the start and the verdict are those of the fine series.
+    auto x = correlated(100000, 1, 0.01, 0.9, 9);
+    for (std::size_t k = 0; k < x.size(); ++k) x[k] += 0.5 * std::exp(-double(k) / 400);
+    const auto begin = std::chrono::steady_clock::now();
+    const Stationarity s = judgeStationarity(x);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    BOOST_TEST(seconds < 5);
+    BOOST_TEST(s.blocks == 100000u);
+    BOOST_TEST(s.start >= 1000u);
+    BOOST_TEST(s.start <= 10000u);
+    BOOST_TEST(s.transient);
+    BOOST_TEST(s.steady(false));
+    const JointStationarity joint = judgeStationarity(std::vector<std::vector<double>>{x, x});
+    BOOST_TEST(joint.start == s.start);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
