@@ -280,9 +280,9 @@ bool validCollapseRemedy(const std::string& remedy) {
 }
 
 /// --equilibrate N (a positive count) or auto; false after saying what is wrong.
-bool parseEquilibrate(const std::string& text, std::uint64_t& collisions, bool& discardTransient) {
+bool parseEquilibrate(const std::string& text, std::uint64_t& collisions, StartUp& startUp) {
     if (text == "auto") {
-        discardTransient = true;
+        startUp = StartUp::Discarded;
         return true;
     }
     char* end = nullptr;
@@ -326,6 +326,9 @@ std::optional<int> parseRunOptions(const std::vector<std::string>& args, po::var
         "equilibrate", po::value<std::string>(),
         "N: first run N collisions, then reset every output's statistics (not counted in --collisions); "
         "auto: the outputs that average detect the start-up transient and leave it out of their averages")(
+        "continues-production",
+        "the state continues a production whose start was judged steady already (a sweep's later pieces): an "
+        "apparent start-up is a fluctuation of that state, averaged and not held against it; a drift still is")(
         "on-collapse", po::value<std::string>(),
         "stop (the default): a detected inelastic collapse stops the run; tc[:FRACTION]: the TC model is switched "
         "on with tc = FRACTION mean free times (default 1e-4) and the run goes on")(
@@ -347,6 +350,12 @@ std::optional<int> parseRunOptions(const std::vector<std::string>& args, po::var
         std::fprintf(stderr, "ricochet run: give --time (absolute) or --duration (relative), not both\n");
         return kUsage;
     }
+    if (vm.count("continues-production") && vm.count("equilibrate")) {
+        std::fprintf(stderr,
+                     "ricochet run: --continues-production and --equilibrate exclude each other: a "
+                     "continued production has no start-up to run or leave out\n");
+        return kUsage;
+    }
     if (vm.count("on-collapse") && !validCollapseRemedy(vm["on-collapse"].as<std::string>())) {
         std::fprintf(stderr, "ricochet run: --on-collapse %s: give stop, tc, or tc:FRACTION with 0 < FRACTION <= 1\n",
                      vm["on-collapse"].as<std::string>().c_str());
@@ -364,8 +373,9 @@ std::optional<int> prepareRun(const po::variables_map& vm, RunDriver& driver, Ru
         return kUsage;
     }
     if (vm.count("equilibrate") &&
-        !parseEquilibrate(vm["equilibrate"].as<std::string>(), request.equilibration, request.stop.discardTransient))
+        !parseEquilibrate(vm["equilibrate"].as<std::string>(), request.equilibration, request.stop.startUp))
         return kUsage;
+    if (vm.count("continues-production")) request.stop.startUp = StartUp::Continued;
     for (const char* name : {"collisions", "snapshot-every-collisions"})
         if (vm.count(name) && vm[name].as<Count>().value < 1) {
             std::fprintf(stderr, "ricochet run: --%s %lld: must be positive\n", name, vm[name].as<Count>().value);

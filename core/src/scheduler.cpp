@@ -479,7 +479,7 @@ void Scheduler::run(const StopCondition& stop, const std::function<void(const Pr
     RunInfo info;
     info.targetCollisions = stop.collisions == UINT64_MAX ? 0 : stop.collisions;
     info.targetTime = stop.time;
-    info.discardTransient = stop.discardTransient;
+    info.startUp = stop.startUp;
     const std::uint64_t target = stop.collisions == UINT64_MAX ? UINT64_MAX : runCollisions_ + stop.collisions;
     nextStallCheck_ = sys_.events + kStallEvents;
     stallTime_ = sys_.simTime();

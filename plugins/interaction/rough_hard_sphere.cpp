@@ -315,7 +315,7 @@ public:
         if (!rough_) throw RunError("the Rotation output needs Interaction RoughHardSphere");
         blockSize_ = block_ > 0 ? std::uint64_t(block_) : 5 * sys_.size();
         stats_.resize(kSums);
-        discardTransient_ = info.discardTransient;
+        startUp_ = info.startUp;
         kicked_ = false;
         blockEnds_.clear();
         startTime_ = sys_.timeOrigin + now;
@@ -406,9 +406,10 @@ private:
         const JointStationarity joint = judgeStationarity(std::vector<std::vector<double>>{ratio}, options);
         Window w;
         w.ratio = joint.each.front();
-        w.firstBlock = discardTransient_ ? joint.start : 0;
-        w.steady = joint.steady(!discardTransient_);
-        w.reason = joint.reason({"temperature ratio"}, !discardTransient_);
+        w.firstBlock = startUp_ == StartUp::Discarded ? joint.start : 0;
+        const bool transientCounts = startUp_ == StartUp::Counts;
+        w.steady = joint.steady(transientCounts);
+        w.reason = joint.reason({"temperature ratio"}, transientCounts);
         // T_tr judged from the same first block: a drift downwards there is cooling.
         const std::vector<double> tail(
             translational.begin() + std::ptrdiff_t(std::min(w.firstBlock, translational.size())), translational.end());
@@ -504,7 +505,7 @@ private:
     const System& sys_;
     long long block_;
     double tolerance_;
-    bool discardTransient_ = false;
+    StartUp startUp_ = StartUp::Counts;
     bool kicked_ = false;            // a system event set a velocity in this run: a driven, not a cooling, state
     double startTime_ = 0;           ///< simulated time where the averages start
     std::vector<double> blockEnds_;  ///< simulated time at the end of each closed block

@@ -42,7 +42,7 @@ public:
     /// The part of the run an output averages, and whether it is a steady state (stationarity.hpp).
     struct Window {
         std::size_t firstBlock = 0;      ///< blocks before it are left out of every average
-        bool includesTransient = false;  ///< a detected start-up is averaged too (not discarded)
+        bool includesTransient = false;  ///< a detected start-up is averaged and counts against steadiness
         JointStationarity judgement;
         bool steady = false;
         std::string reason;  ///< why not steady, in words
@@ -164,10 +164,10 @@ public:
     const std::vector<double>& blockEnds() const { return blockEnds_; }
 
     /// Judges the series of `keys` of derive(block sums) (named `names` in the reason): the averaging window
-    /// starts after a detected start-up if `discard`, at the first block otherwise.
+    /// starts after a detected start-up if it is discarded, at the first block otherwise.
     template <class Derive>
     Window window(const Derive& derive, const std::vector<std::size_t>& keys, const std::vector<std::string>& names,
-                  bool discard, const StationarityOptions& options) const {
+                  StartUp startUp, const StationarityOptions& options) const {
         std::vector<std::vector<double>> series(keys.size());
         for (const auto& block : stats_.blockSums()) {
             const auto values = derive(block);
@@ -175,8 +175,8 @@ public:
         }
         Window w;
         w.judgement = judgeStationarity(series, options);
-        w.firstBlock = discard ? w.judgement.start : 0;
-        w.includesTransient = !discard;
+        w.firstBlock = startUp == StartUp::Discarded ? w.judgement.start : 0;
+        w.includesTransient = startUp == StartUp::Counts;
         w.steady = w.judgement.steady(w.includesTransient);
         w.reason = w.judgement.reason(names, w.includesTransient);
         return w;

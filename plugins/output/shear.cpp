@@ -45,7 +45,7 @@ public:
 
     void onRunStart(double now, const RunInfo& info) override {
         flow_.start(now, std::uint64_t(block_));
-        discardTransient_ = info.discardTransient;
+        startUp_ = info.startUp;
     }
     void onRebase(double shift) override { flow_.rebase(shift); }
     void onCollision(const CollisionRecord& c) override { flow_.collision(c); }
@@ -88,7 +88,7 @@ public:
         };
         StationarityOptions options;
         options.tolerance = tolerance_;
-        const auto w = flow_.window(derive, {0, 6}, {"granular temperature", "pressure"}, discardTransient_, options);
+        const auto w = flow_.window(derive, {0, 6}, {"granular temperature", "pressure"}, startUp_, options);
         const auto e = flow_.blocks().estimate(derive, w.firstBlock);
         const bool steady = w.steady;
 
@@ -137,7 +137,7 @@ private:
     long long block_;
     double tolerance_;
     FlowStatistics flow_;
-    bool discardTransient_ = false;
+    StartUp startUp_ = StartUp::Counts;
 };
 
 RICOCHET_REGISTER_PLUGIN(Output, Shear)

@@ -78,7 +78,7 @@ public:
 
     void onRunStart(double now, const RunInfo& info) override {
         flow_.start(now, std::uint64_t(block_));
-        discardTransient_ = info.discardTransient;
+        startUp_ = info.startUp;
         kineticStart_ = 0.5 * sys_.kineticTensor(now).trace();
         energyStart_ = energyAt(now);
         startTime_ = sys_.timeOrigin + now;
@@ -111,7 +111,7 @@ public:
         };
         StationarityOptions options;
         options.tolerance = tolerance_;
-        const auto w = flow_.window(derive, {0, 1}, {"temperature", "pressure"}, discardTransient_, options);
+        const auto w = flow_.window(derive, {0, 1}, {"temperature", "pressure"}, startUp_, options);
         const auto e = flow_.blocks().estimate(derive, w.firstBlock);
         const char* names[] = {"temperature",     "pressure",       "compressibility_factor",
                                "mean_free_time",  "mean_free_path", "energy_loss_per_collision",
@@ -237,7 +237,7 @@ private:
     long long block_;
     double tolerance_;
     FlowStatistics flow_;
-    bool discardTransient_ = false;
+    StartUp startUp_ = StartUp::Counts;
     /// An energy input below this fraction of what went through the system is round-off.
     static constexpr double kDrivenFraction = 1e-7;
     /// Energies at the start: kinetic (the scale of round-off), and total (with what the interaction stores).

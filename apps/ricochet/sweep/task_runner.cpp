@@ -5,6 +5,7 @@
 
 #include "ricochet/errors.hpp"
 #include "ricochet/internal/state_file.hpp"
+#include "ricochet/stationarity.hpp"
 #include "ricochet/text_util.hpp"
 
 #include <algorithm>
@@ -102,11 +103,43 @@ bool describesEnd(const std::string& key) {
     return key == "total_collisions" || key == "sim_time" || key == "particles";
 }
 
+/// The series the outputs judge for stationarity, which the production's piece means are judged on too.
+const std::vector<std::string>& judgedKeys() {
+    static const std::vector<std::string> keys{"temperature", "pressure"};
+    return keys;
+}
+
+/// Whether the means of the production's pieces form a steady series (the shared judgement, each piece one
+/// block): no start-up over the first pieces, no drift across them. A piece judges its own blocks, but a
+/// slow change over many pieces shows only here. Too few pieces to judge: empty, and nothing is said.
+std::string acrossPieces(const std::vector<FlatJson>& pieces) {
+    std::vector<std::vector<double>> series;
+    std::vector<std::string> names;
+    for (const auto& key : judgedKeys()) {
+        std::vector<double> values;
+        for (const auto& p : pieces) {
+            const double* v = p.number(key);
+            if (v && std::isfinite(*v)) values.push_back(*v);
+        }
+        if (values.size() != pieces.size()) continue;
+        series.push_back(values);
+        names.push_back(key);
+    }
+    const StationarityOptions options;
+    if (series.empty() || pieces.size() < options.minBlocks) return "";
+    const JointStationarity joint = judgeStationarity(series, options);
+    if (joint.steady(true)) return "";
+    const std::string reason = joint.reason(names, true);
+    return "the production's " + std::to_string(pieces.size()) +
+           " pieces are not steady as a series: " + (reason.empty() ? "not judged" : reason);
+}
+
 /// The production pieces as one run: averages weighted by each piece's simulated time (exact for time
 /// averages such as temperature, stresses and viscosities; ratios like Z to second order in the
-/// piece-to-piece spread), errors combined as independent, counts summed. Each piece was judged for
-/// stationarity by the outputs that averaged it; the task is steady only if every piece is, and a value an
-/// output withheld stays withheld.
+/// piece-to-piece spread), errors combined as independent, counts summed. The run is judged as a whole: its
+/// first piece judged its start-up, the later ones (run with --continues-production) only a drift of their
+/// own, and the series of piece means must be steady too (acrossPieces). The task is steady if all that is;
+/// a value an output withheld stays withheld.
 FlatJson combinePieces(const std::vector<FlatJson>& pieces) {
     FlatJson out;
     double totalWeight = 0;
@@ -154,6 +187,11 @@ FlatJson combinePieces(const std::vector<FlatJson>& pieces) {
     for (const auto& p : pieces)
         for (const auto& [key, text] : p.texts)
             if (!out.text(key)) out.texts.emplace_back(key, text);
+    if (const std::string unsteady = acrossPieces(pieces); !unsteady.empty()) {
+        for (auto& [key, value] : out.numbers)
+            if (key == "steady_state") value = 0;
+        out.texts.emplace_back("production_warning", unsteady);
+    }
     return out;
 }
 
@@ -233,6 +271,14 @@ private:
         return true;
     }
 
+    /// Piece k follows an earlier production piece: its start was judged already.
+    bool continuesProduction(std::size_t k) const {
+        if (!segments_[k - 1].production) return false;
+        for (std::size_t j = 1; j < k; ++j)
+            if (segments_[j - 1].production) return true;
+        return false;
+    }
+
     bool piece(std::size_t k) {
         const std::string from = path(segmentName(k - 1) + ".xml.gz"), stem = path(segmentName(k));
         const auto& s = segments_[k - 1];
@@ -241,6 +287,7 @@ private:
                                  "--results", stem + ".partial.results.xml", "--summary", stem + ".partial.json", "-q",
                                  "--force"});  // a piece run again replaces the output files of its stopped attempt
         if (!c_.spec->onCollapse.empty()) argv.insert(argv.end(), {"--on-collapse", c_.spec->onCollapse});
+        if (continuesProduction(k)) argv.push_back("--continues-production");
         if (!step(argv, "segment " + std::to_string(k) + " (ricochet run)")) return false;
         // State first, summary last: the summary's presence is what marks the piece finished.
         fs::rename(stem + ".partial.xml.gz", stem + ".xml.gz");

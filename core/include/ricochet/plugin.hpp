@@ -342,11 +342,20 @@ public:
 };
 
 // ---------------------------------------------------------------------------------------------------------
+/// What an averaging output does with a start-up transient that it detects at the beginning of its run.
+enum class StartUp {
+    Counts,     ///< averaged, and the run is not steady because of it (a run's default)
+    Discarded,  ///< left out of every average (`run --equilibrate auto`)
+    /// The run continues a production whose start was judged already (`run --continues-production`, a
+    /// sweep's later pieces): what looks like a start-up is a fluctuation of that state, averaged and not
+    /// held against it. A drift still is.
+    Continued,
+};
+
 struct RunInfo {
     std::uint64_t targetCollisions = 0;  ///< 0: none
     double targetTime = INFINITY;
-    /// Outputs that average leave out the start-up transient they detect (`run --equilibrate auto`).
-    bool discardTransient = false;
+    StartUp startUp = StartUp::Counts;
 };
 
 /// A file an output writes in a run. `append`: the run adds to what the file holds (a continued trajectory);

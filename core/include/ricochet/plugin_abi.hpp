@@ -17,7 +17,7 @@
 /// Bumped whenever a public header changes in a way that breaks compiled plugins (a class layout, a virtual
 /// function, a signature, or what an element's text holds). Plugins built against another number are refused,
 /// not run. What each number changed: CHANGELOG.md, "Plugin ABI".
-#define RICOCHET_PLUGIN_ABI_VERSION 13
+#define RICOCHET_PLUGIN_ABI_VERSION 14
 
 namespace ricochet {
 

@@ -17,8 +17,8 @@ class Results;
 struct StopCondition {
     std::uint64_t collisions = UINT64_MAX;  ///< stop after this many more collisions
     double time = INFINITY;                 ///< stop at this absolute simulated time
-    /// Passed to the outputs when the run starts (RunInfo::discardTransient).
-    bool discardTransient = false;
+    /// Passed to the outputs when the run starts (RunInfo::startUp).
+    StartUp startUp = StartUp::Counts;
 };
 
 /// What the scheduler queues with each particle's next event time: a PendingEvent without its time, kept in
