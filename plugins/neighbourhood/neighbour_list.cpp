@@ -369,12 +369,13 @@ private:
     }
 
     /// A rebuild's scan: i's list gets every centre within the cutoff, in forEachNearbyCentre's order. Without
-    /// a sliding boundary or AVX-512 it goes in three passes: the blocks of the cells within reach are asked
-    /// for (prefetched), then their ids are read, each centre asked for as its id is read, then the distances
-    /// are compared. In one pass the processor discarded the loads it had started for the next centres at
-    /// each unpredictable comparison, and for the next cells at each cell's end.
+    /// a sliding boundary it goes in three passes: the blocks of the cells within reach are asked for
+    /// (prefetched), then their ids are read, each centre asked for as its id is read, then the distances are
+    /// compared. In one pass the processor discarded the loads it had started for the next centres at each
+    /// unpredictable comparison, and for the next cells at each cell's end; the one pass with AVX-512's
+    /// comparisons of 8 centres at a time is no exception (0.87-0.89 of these three passes per collision).
     void appendNearbyCentres(std::uint32_t i, const int k[3]) {
-        if (sliding_ || simdLevel_ == SimdLevel::Avx512) return forEachNearbyCentre(i, AppendWithinCutoff{*this, i});
+        if (sliding_) return forEachNearbyCentre(i, AppendWithinCutoff{*this, i});
         const std::uint32_t* blocks[27];
         std::uint8_t images[27];
         int cells = 0;
