@@ -11,8 +11,66 @@
 namespace ricochet::hard_sphere {
 
 static_assert(offsetof(Particle, r) == 0 && offsetof(Particle, v) == 3 * sizeof(double) &&
-                  offsetof(Particle, t) == 6 * sizeof(double) && sizeof(Particle) == 8 * sizeof(double),
-              "predictAvx512 gathers r, v and t as doubles 0-6 of each 64-byte particle record");
+                  offsetof(Particle, t) == 6 * sizeof(double) && sizeof(Particle) == 8 * sizeof(double) &&
+                  alignof(Particle) == 64,
+              "predictAvx512 reads r, v and t as doubles 0-6 of each aligned 64-byte particle record");
+
+namespace {
+
+/// Fields 0-6 of 8 records (r, v, t), one vector per field.
+struct Fields {
+    __m512d f[7];
+};
+
+/// The 8 records at `records + bytes[l]`, each one aligned 64-byte load, transposed (three rounds of 8
+/// shuffles), in place of a gather per field (doc/performance.md, "Vector predictions and their dispatch").
+[[gnu::always_inline]] RICOCHET_AVX512_TARGET inline Fields transposeRecords(const char* records,
+                                                                             const std::uint32_t* bytes) {
+    // (The maskz forms throughout: GCC 12's plain ones warn of an uninitialised operand inside its own header.)
+    const __mmask8 all = 0xff;
+    __m512d a[8];
+    for (int l = 0; l < 8; ++l) a[l] = _mm512_load_pd(records + bytes[l]);
+    __m512d t[8], u[8];
+    for (int l = 0; l < 8; l += 2) {  // t[l]: fields 0, 2, 4, 6 of records l and l + 1; t[l + 1]: 1, 3, 5, 7
+        t[l] = _mm512_maskz_unpacklo_pd(all, a[l], a[l + 1]);
+        t[l + 1] = _mm512_maskz_unpackhi_pd(all, a[l], a[l + 1]);
+    }
+    constexpr int kEven = _MM_SHUFFLE(2, 0, 2, 0), kOdd = _MM_SHUFFLE(3, 1, 3, 1);
+    for (int h = 0; h < 8; h += 4)  // records h .. h + 3: u[h] fields 0, 4; u[h + 1] 2, 6; u[h + 2] 1, 5; u[h + 3] 3, 7
+        for (int o = 0; o < 2; ++o) {
+            u[h + 2 * o] = _mm512_maskz_shuffle_f64x2(all, t[h + o], t[h + o + 2], kEven);
+            u[h + 2 * o + 1] = _mm512_maskz_shuffle_f64x2(all, t[h + o], t[h + o + 2], kOdd);
+        }
+    Fields out;
+    out.f[0] = _mm512_maskz_shuffle_f64x2(all, u[0], u[4], kEven);
+    out.f[4] = _mm512_maskz_shuffle_f64x2(all, u[0], u[4], kOdd);
+    out.f[2] = _mm512_maskz_shuffle_f64x2(all, u[1], u[5], kEven);
+    out.f[6] = _mm512_maskz_shuffle_f64x2(all, u[1], u[5], kOdd);
+    out.f[1] = _mm512_maskz_shuffle_f64x2(all, u[2], u[6], kEven);
+    out.f[5] = _mm512_maskz_shuffle_f64x2(all, u[2], u[6], kOdd);
+    out.f[3] = _mm512_maskz_shuffle_f64x2(all, u[3], u[7], kEven);
+    return out;
+}
+
+/// The offsets (nx, ny, nz) of 8 image codes as doubles, ImageCode::nx, ny and nz in integer arithmetic:
+/// c / 15 and c / 5 as (c * 4370) >> 16 and (c * 13108) >> 16, exact for every code below 128, in place of a
+/// gather from a table per axis; the primary image gives +0 on every axis.
+struct ImageShift {
+    __m512d x, y, z;
+};
+[[gnu::always_inline]] RICOCHET_AVX512_TARGET inline ImageShift decodeImages(__m256i code) {
+    const __m256i by15 = _mm256_srli_epi32(_mm256_mullo_epi32(code, _mm256_set1_epi32(4370)), 16);
+    const __m256i by5 = _mm256_srli_epi32(_mm256_mullo_epi32(code, _mm256_set1_epi32(13108)), 16);
+    const __m256i nx =
+        _mm256_sub_epi32(_mm256_sub_epi32(code, _mm256_mullo_epi32(by5, _mm256_set1_epi32(5))), _mm256_set1_epi32(2));
+    const __m256i ny =
+        _mm256_sub_epi32(_mm256_sub_epi32(by5, _mm256_mullo_epi32(by15, _mm256_set1_epi32(3))), _mm256_set1_epi32(1));
+    const __m256i nz = _mm256_sub_epi32(by15, _mm256_set1_epi32(1));
+    const __mmask8 all = 0xff;
+    return {_mm512_maskz_cvtepi32_pd(all, nx), _mm512_maskz_cvtepi32_pd(all, ny), _mm512_maskz_cvtepi32_pd(all, nz)};
+}
+
+}  // namespace
 
 /// HardSphere::predictImpl<true, Packed> (hard_sphere.cpp) for 8 candidates at a time: the same operations in
 /// the same order on each lane (no fused multiply-add: -ffp-contract=off), so every candidate's time has the
@@ -38,7 +96,6 @@ RICOCHET_AVX512_TARGET PairEvent predictAvx512(const System& system, std::uint32
     const __m512d minusTwo = _mm512_set1_pd(-2.0), margin = _mm512_set1_pd(1 + 1e-12);
     const __m256i imageMask = _mm256_set1_epi32(int(Candidates::kImageMask));
     const __m256i primary = _mm256_set1_epi32(ImageCode::kPrimary);
-    const ImageShifts& shifts = kImageShifts;
     PairEvent best{c.horizon, UINT32_MAX};
     alignas(32) std::uint32_t partners[8];
     const std::uint32_t n = std::uint32_t(c.size());
@@ -56,21 +113,20 @@ RICOCHET_AVX512_TARGET PairEvent predictAvx512(const System& system, std::uint32
             std::memcpy(&codes, c.images.data() + k, lanes);
             image = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(std::int64_t(codes)));
         }
-        const __m256i slot = _mm256_slli_epi32(j, 3);  // 8 doubles per particle record
-#define RICOCHET_FIELD(f) _mm512_mask_i32gather_pd(zero, live, slot, base + (f), 8)
-        const __m512d px = RICOCHET_FIELD(0), py = RICOCHET_FIELD(1), pz = RICOCHET_FIELD(2);
-        const __m512d qx = RICOCHET_FIELD(3), qy = RICOCHET_FIELD(4), qz = RICOCHET_FIELD(5);
-        const __m512d tau = _mm512_sub_pd(vNow, RICOCHET_FIELD(6));
-#undef RICOCHET_FIELD
+        // Lanes past the end read particle 0's record, and are masked off.
+        alignas(32) std::uint32_t bytes[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(bytes), _mm256_slli_epi32(j, 6));
+        const Fields p = transposeRecords(reinterpret_cast<const char*>(base), bytes);
+        const __m512d px = p.f[0], py = p.f[1], pz = p.f[2], qx = p.f[3], qy = p.f[4], qz = p.f[5];
+        const __m512d tau = _mm512_sub_pd(vNow, p.f[6]);
         __m512d dx = _mm512_sub_pd(rx, _mm512_add_pd(px, _mm512_mul_pd(qx, tau)));
         __m512d dy = _mm512_sub_pd(ry, _mm512_add_pd(py, _mm512_mul_pd(qy, tau)));
         __m512d dz = _mm512_sub_pd(rz, _mm512_add_pd(pz, _mm512_mul_pd(qz, tau)));
         __m512d ux = _mm512_sub_pd(vx, qx), uy = _mm512_sub_pd(vy, qy), uz = _mm512_sub_pd(vz, qz);
         const __mmask8 imaged = _mm256_mask_cmpneq_epi32_mask(live, image, primary);
         if (imaged) {  // as Boundary::applyImage; subtracting +0 leaves the other lanes' bits unchanged
-            const __m512d nx = _mm512_mask_i32gather_pd(zero, imaged, image, shifts.nx, 8);
-            const __m512d ny = _mm512_mask_i32gather_pd(zero, imaged, image, shifts.ny, 8);
-            const __m512d nz = _mm512_mask_i32gather_pd(zero, imaged, image, shifts.nz, 8);
+            const ImageShift n = decodeImages(image);
+            const __m512d nx = n.x, ny = n.y, nz = n.z;
             dx = _mm512_sub_pd(dx, _mm512_mul_pd(ny, offset));
             dy = _mm512_sub_pd(dy, _mm512_mul_pd(ny, Ly));
             ux = _mm512_sub_pd(ux, _mm512_mul_pd(ny, slide));
