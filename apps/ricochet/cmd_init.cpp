@@ -118,7 +118,8 @@ int init(const std::vector<std::string>& args) {
         "gravity", po::value<std::string>(), "constant acceleration GX,GY,GZ (Gravity dynamics), along walled axes")(
         "neighbourhood", po::value<std::string>()->default_value("auto"),
         "TYPE[:name=value,...] that finds collision partners; auto: NeighbourList for periodic boxes at "
-        "n sigma^3 >= 0.75, CellList otherwise, with stencils=true from n sigma^3 = 0.35 up (0.6 under shear)")(
+        "n sigma^3 >= 0.75 (0.7 from N = 32 000, 0.6 from 10^6 particles), CellList otherwise, with stencils=true from "
+        "n sigma^3 = 0.35 up (0.6 under shear)")(
         "rough", po::value<std::string>(),
         "BETA[:kappa=K,rotational_temperature=T]: rough spheres (RoughHardSphere) with tangential restitution "
         "BETA in [-1, 1] (-1 smooth, 1 perfectly rough), moment of inertia kappa m sigma^2/4 (kappa = 0.4), and "

@@ -24,13 +24,16 @@ std::string chooseNeighbourhood(double density, double shearRate, const Vec3& bo
     // Measured (doc/performance.md, "Neighbourhoods, and how init chooses one"). Cells that keep their
     // candidates (stencils) beat plain cells where collisions outnumber cell crossings: from n = 0.35 up in a
     // periodic box, from n = 0.6 up under shear (the flow carries particles across cells). In a periodic box
-    // they also beat neighbour lists up to n = 0.75; lists (shell 0.6) win from there on, given room for 3
-    // list cells per side.
+    // they also beat neighbour lists (shell 0.6, given room for 3 list cells per side) up to a density that
+    // falls as the system grows: lists read fewer lines from beyond the caches, and stencil rows, sized for
+    // the longest, take more memory (386 against 256 B/particle at n = 0.7, N = 10^6).
     const std::string cells = "CellList", stencils = "CellList:stencils=true";
     if (shearRate != 0) return density >= 0.6 ? stencils : cells;
     if (density < 0.35) return cells;
     const bool roomy = box.minCoeff() >= 3 * (maxDiameter + 0.6) * (1 + 1e-6);
-    return density < 0.75 || !roomy ? stencils : "NeighbourList";
+    const double particles = density * box.prod();
+    const double listsFrom = particles >= 1e6 ? 0.6 : particles >= 32000 ? 0.7 : 0.75;
+    return density < listsFrom || !roomy ? stencils : "NeighbourList";
 }
 
 void addPluginSpec(System& system, const std::string& kind, const std::string& spec) {

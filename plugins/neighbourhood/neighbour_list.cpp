@@ -38,7 +38,8 @@ public:
         static const PluginSchema schema =
             PluginSchema("Neighbourhood", "NeighbourList",
                          "Neighbour lists with a shell; leaving one's shell, the box or (sheared) one's offset window "
-                         "is a particle event. Fastest for dense periodic systems (n sigma^3 >= 0.75).")
+                         "is a particle event. Fastest for dense periodic systems (n sigma^3 >= 0.75; from 0.7 at N >= "
+                         "32 000, 0.6 at 10^6).")
                 .real("shell", "0.6", "sigma",
                       "skin added to sigma_max: particles whose centres are within sigma_max + shell are neighbours",
                       1e-6, 10)

@@ -99,12 +99,16 @@ BOOST_AUTO_TEST_CASE(a_saved_state_continues_exactly) {
 
 BOOST_AUTO_TEST_CASE(init_picks_stencils_where_they_were_measured_fastest) {
     // doc/performance.md, "Neighbourhoods, and how init chooses one": stencils under shear from n = 0.6, in
-    // periodic boxes at 0.35 <= n < 0.75; plain cells below, neighbour lists from 0.75 up where the box holds
-    // 3 list cells per side.
-    const Vec3 big(20, 20, 20), small(4, 4, 4);
+    // periodic boxes at 0.35 <= n < 0.75 (0.7 from N = 32 000 on, 0.6 from 10^6 on); plain cells below,
+    // neighbour lists above where the box holds 3 list cells per side.
+    const Vec3 big(20, 20, 20), small(4, 4, 4), huge(120, 120, 120);
     BOOST_TEST(chooseNeighbourhood(0.3, 0, big, 1) == "CellList");
     BOOST_TEST(chooseNeighbourhood(0.5, 0, big, 1) == "CellList:stencils=true");
-    BOOST_TEST(chooseNeighbourhood(0.7, 0, big, 1) == "CellList:stencils=true");
+    BOOST_TEST(chooseNeighbourhood(0.7, 0, big, 1) == "CellList:stencils=true");  // N = 5 600
+    BOOST_TEST(chooseNeighbourhood(0.7, 0, 2 * big, 1) == "NeighbourList");       // N = 44 800
+    BOOST_TEST(chooseNeighbourhood(0.65, 0, 2 * big, 1) == "CellList:stencils=true");
+    BOOST_TEST(chooseNeighbourhood(0.6, 0, huge, 1) == "NeighbourList");  // N = 1 036 800
+    BOOST_TEST(chooseNeighbourhood(0.55, 0, huge, 1) == "CellList:stencils=true");
     BOOST_TEST(chooseNeighbourhood(0.86, 0, big, 1) == "NeighbourList");
     BOOST_TEST(chooseNeighbourhood(0.86, 0, small, 1) == "CellList:stencils=true");  // no room for 3 list cells
     BOOST_TEST(chooseNeighbourhood(0.5, 1, big, 1) == "CellList");
