@@ -281,7 +281,7 @@ private:
         // Places in the grid's words (passPlacesAvx2): where the AVX2 rebuild scan runs, with as many bits per
         // axis as the ids leave (4 up to 2^20 particles, 2 at 2^25).
         filterBits_ = 0;
-        if (simdLevel_ == SimdLevel::Avx2 && !sliding_)
+        if (simdLevel_ >= SimdLevel::Avx2 && !sliding_)
             filterBits_ =
                 std::min(4, (32 - int(std::bit_width(std::uint32_t(std::max<std::size_t>(sys_.size(), 2) - 1)))) / 3);
         grid_.useTags(3 * filterBits_);
@@ -450,7 +450,7 @@ private:
             ends[c] = found;
         }
 #ifdef RICOCHET_AVX2
-        if (simdLevel_ == SimdLevel::Avx2)
+        if (simdLevel_ >= SimdLevel::Avx2)
             return lists_.assign(i, kept_.data(), keepWithinCutoffAvx2(i, entries, found));
 #endif
         const Vec3& L = sys_.boundary->length();
@@ -644,8 +644,9 @@ private:
     /// rounding error early still lasts a cell: no rebuild loops at one instant.
     int windowCells_;
     bool simd_;  ///< the parameter
-    /// What the rebuild scans use: the parameter, the processor and RICOCHET_SIMD (AVX2: places, then
-    /// keepWithinCutoffAvx2; AVX-512: appendWithinAvx512 per cell; scalar otherwise).
+    /// What the rebuild scans use: the parameter, the processor and RICOCHET_SIMD (AVX2 or AVX-512: places,
+    /// then keepWithinCutoffAvx2; next to a sliding boundary, AVX-512: appendWithinAvx512 per cell; scalar
+    /// otherwise).
     SimdLevel simdLevel_;
     double cutoff2_ = 0, exitRadius2_ = 0, windowMargin_ = 0, cellMargin_ = 0;
     /// Places (passPlacesAvx2): bits per axis (0: none), the unit along each axis, and the squared cutoff a hair
