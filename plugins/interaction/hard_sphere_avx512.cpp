@@ -135,8 +135,9 @@ RICOCHET_AVX512_TARGET PairEvent predictAvx512(const System& system, std::uint32
         }
         const __m512d rv =
             _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, ux), _mm512_mul_pd(dy, uy)), _mm512_mul_pd(dz, uz));
+        // (No early exit when no lane approaches, as in predictAvx2: the test below leaves such groups out all
+        // the same, and the branch cost more than it saved, 1.017 on the sheared study box.)
         const __mmask8 approaching = _mm512_mask_cmp_pd_mask(live, rv, zero, _CMP_LT_OQ);
-        if (!approaching) continue;
         const __m512d r2 =
             _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
         const __m512d gap = _mm512_sub_pd(r2, sigma2);
