@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <unistd.h>
 #include <cstdlib>
 
 namespace ricochet {
@@ -32,6 +33,14 @@ bool onFromSize(const char* name, std::size_t particles, std::size_t fromBytes) 
 }
 }  // namespace
 
+std::size_t Scheduler::lookAheadFromBytes() {
+    long l2 = 0;
+#ifdef _SC_LEVEL2_CACHE_SIZE
+    l2 = sysconf(_SC_LEVEL2_CACHE_SIZE);
+#endif
+    return 2 * (l2 > 0 ? std::size_t(l2) : std::size_t(512) << 10);
+}
+
 Scheduler::Scheduler(System& system) : sys_(system) {
     sys_.stop.clear();
     if (!sys_.dynamics || !sys_.boundary || !sys_.interaction || !sys_.neighbourhood)
@@ -51,7 +60,7 @@ Scheduler::Scheduler(System& system) : sys_(system) {
                : sys_.dynamics->accelerated() ? Streaming::Parabolas
                                               : Streaming::Lines;
     wideQueue_ = sys_.size() * sizeof(Particle) < kWideQueueBelowBytes;
-    lookAhead_ = onFromSize("RICOCHET_LOOK_AHEAD", sys_.size(), kLookAheadFromBytes);
+    lookAhead_ = onFromSize("RICOCHET_LOOK_AHEAD", sys_.size(), lookAheadFromBytes());
     spreadPrefetches_ = onFromSize("RICOCHET_SPREAD_PREFETCHES", sys_.size(), kSpreadFromBytes);
     sys_.neighbourhood->build();
     // The scheduler owns the pending events while it lives; exportEvents() hands them back.

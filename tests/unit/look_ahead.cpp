@@ -71,10 +71,12 @@ BOOST_AUTO_TEST_CASE(small_systems_do_not_look_ahead_unless_told) {
         BOOST_TEST(Scheduler(*small).looksAhead());
     }
     LatticeSpec spec;
-    spec.cells = {10, 11, 10};  // N = 4 400: records of 275 KiB
+    int cells = 1;  // the smallest lattice whose records reach twice this processor's L2
+    while (4 * std::size_t(cells * cells * cells) * sizeof(Particle) < Scheduler::lookAheadFromBytes()) ++cells;
+    spec.cells = {cells, cells, cells};
     spec.density = 0.86;
     auto large = makeLatticeState(spec);
-    BOOST_TEST(large->size() * sizeof(Particle) >= Scheduler::kLookAheadFromBytes);
+    BOOST_TEST(large->size() * sizeof(Particle) >= Scheduler::lookAheadFromBytes());
     BOOST_TEST(Scheduler(*large).looksAhead());
     test::ScopedEnv env("RICOCHET_LOOK_AHEAD", "off");
     BOOST_TEST(!Scheduler(*large).looksAhead());

@@ -37,12 +37,12 @@ struct Progress {
 class Scheduler {
 public:
     /// From this size of the particles' records on, the scheduler prefetches the next few events' data
-    /// (prefetchAhead; RICOCHET_LOOK_AHEAD=on|off overrides). Below it (N < 4 096) the records fill at most half
-    /// of a 512 KiB second-level cache, and with the lists and queue nodes stay in the caches nearest the core,
-    /// whose latency the processor hides by itself: there the look-ahead was ~690 of ~4 400 instructions per
-    /// collision for misses it did not have. Above it, it paid where it was timed (+13 % at N = 32 000, +42 % with
-    /// CellList's stencils), so the sheared reference box (N = 7 200) keeps it.
-    static constexpr std::size_t kLookAheadFromBytes = std::size_t(256) << 10;
+    /// (prefetchAhead; RICOCHET_LOOK_AHEAD=on|off overrides): twice the second-level cache (512 KiB where the
+    /// system does not say). Below it the records, lists and queue nodes are mostly in the caches nearest the
+    /// core, whose latency the processor hides by itself, and the look-ahead's ~600 instructions per collision
+    /// buy nothing: without it, on a 1 MiB L2, the sheared reference box ran 1.13x and N = 32 000 1.03x; at
+    /// 2.6 MiB of records (N = 42 592) the look-ahead paid 1.04x, at 4 MiB 1.08x (doc/performance.md).
+    static std::size_t lookAheadFromBytes();
     /// Below this size of the particles' records (N < 16 384) the queue's window has 2N buckets, not N/4: the
     /// bucket heads (8 bytes per particle) stay in the cache, and the window is re-spread 8 times less often.
     static constexpr std::size_t kWideQueueBelowBytes = std::size_t(1) << 20;
@@ -51,7 +51,7 @@ public:
     static constexpr std::size_t kSpreadFromBytes = std::size_t(8) << 20;
 
     explicit Scheduler(System& system);
-    /// Whether the scheduler prefetches ahead of the events (kLookAheadFromBytes).
+    /// Whether the scheduler prefetches ahead of the events (lookAheadFromBytes).
     bool looksAhead() const { return lookAhead_; }
     /// Whether the look-ahead, where there is one, spreads its requests for candidates' records over each event
     /// (kSpreadFromBytes).
