@@ -72,7 +72,8 @@ Stationarity judgeFrom(const std::vector<double>& x, std::size_t start, const St
         s.transientShift = shift / scale;
         const double dof = double(n) / (s.inefficiency * inflation) - 1;
         s.transient =
-            std::abs(shift) > threshold(options.z, dof) * error && std::abs(shift) > options.tolerance * scale;
+            (std::abs(shift) > threshold(options.z, dof) * error && std::abs(shift) > options.tolerance * scale) ||
+            std::abs(shift) > options.evident * scale;
     }
     if (n >= 4) {
         // The window's trend: a least-squares line whose slope is judged against the error that the
@@ -96,8 +97,9 @@ Stationarity judgeFrom(const std::vector<double>& x, std::size_t start, const St
         const double slopeError = std::sqrt(square / double(n - 2) * g / sxx);
         const double change = slope * 0.5 * double(n);  // the difference of the halves' means for a line
         s.drift = change / scale;
-        s.drifting = std::abs(slope) > threshold(options.z, double(n) / g - 2) * slopeError &&
-                     std::abs(change) > options.tolerance * scale;
+        s.drifting = (std::abs(slope) > threshold(options.z, double(n) / g - 2) * slopeError &&
+                      std::abs(change) > options.tolerance * scale) ||
+                     std::abs(change) > options.evident * scale;
     }
     return s;
 }

@@ -381,10 +381,6 @@ public:
 
 private:
     enum Sum : std::size_t { kDuration = 0, kKinetic = 1, kRotational = 2, kCollisions = 3, kSums = 4 };
-    /// A fall of T_tr between the first and the last averaged block that no steady state shows (blocks of 5 N
-    /// collisions fluctuate by a few per cent at most, for N in the hundreds).
-    static constexpr double kCoolingFall = 0.1;
-
     /// The averaged blocks and the judgement of the ratio's series (and of T_tr's, to say that it cools).
     struct Window {
         Stationarity ratio, translational;
@@ -436,11 +432,8 @@ private:
         for (std::size_t b = 0; b < w.ratio.start; ++b) transient += stats_.blockSums()[b][kCollisions];
         results.scalar(section, "ratio_transient_collisions", transient);
         const Stationarity& t = w.translational;
-        // Without shear: T_tr falls over the window or from a start-up into it (Thermo's rule), or by more than
-        // kCoolingFall from the first averaged block to the last, which a smooth decay over few blocks shows
-        // where its significance cannot (a smooth series looks correlated, so its error is large).
-        const bool falling = (t.drifting && t.drift < 0) || (t.transient && t.transientShift > 0) ||
-                             firstOverLast(w.firstBlock) > 1 + kCoolingFall;
+        // Without shear: T_tr falls over the window or from a start-up into it (Thermo's rule).
+        const bool falling = (t.drifting && t.drift < 0) || (t.transient && t.transientShift > 0);
         const bool cooling = sys_.dynamics->shearRate() == 0 && falling;
         results.scalar(section, "temperatures_cooling", cooling ? 1 : 0);
         if (!w.steady) results.text(section, "warning", "temperature ratio: no steady state: " + w.reason);

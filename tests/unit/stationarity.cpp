@@ -89,6 +89,24 @@ BOOST_AUTO_TEST_CASE(a_drift_is_found) {
     BOOST_TEST(!s.steady(false));
 }
 
+BOOST_AUTO_TEST_CASE(a_smooth_decay_is_not_steady_however_correlated_it_looks) {
+    // A cooling gas: T falls by a factor of 8 over the run, with 1 % noise. The trend makes the blocks look
+    // correlated and its own significance small; the size of the change decides.
+    for (std::size_t n : {10, 40, 100}) {
+        BOOST_TEST_CONTEXT(n << " blocks") {
+            auto x = correlated(n, 1, 0.01, 0, 6);
+            for (std::size_t k = 0; k < n; ++k) x[k] *= std::exp(-std::log(8.0) * double(k) / double(n - 1));
+            const Stationarity s = judgeStationarity(x);
+            BOOST_TEST(s.drifting);
+            BOOST_TEST(s.drift < -0.2);
+            BOOST_TEST(!s.steady(false));
+            StationarityOptions lenient;
+            lenient.evident = 1e9;  // significance alone
+            BOOST_TEST(judgeStationarity(x, lenient).steady(false));
+        }
+    }
+}
+
 BOOST_AUTO_TEST_CASE(a_significant_but_tiny_change_is_within_tolerance) {
     auto x = correlated(400, 1, 1e-4, 0, 5);
     for (std::size_t k = 200; k < x.size(); ++k) x[k] *= 1.005;  // 0.5 %, many sigma

@@ -10,7 +10,8 @@
 // from the window's by more than z of that error. The window drifts if the slope of a straight line fitted to it
 // exceeds z of its error, which comes from the fluctuations about the line and their own inefficiency. Slow
 // fluctuations within a state raise that error, so they do not count as a drift; a steady trend does not, so it is
-// found.
+// found. A change beyond `evident` (20 %) counts whatever its error, since a smooth trend inflates the error
+// estimate of its own series.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -22,8 +23,13 @@ namespace ricochet {
 double statisticalInefficiency(const double* x, std::size_t n);
 
 struct StationarityOptions {
-    double z = 4;               ///< a difference is significant beyond z standard errors
-    double tolerance = 0.02;    ///< and only if it is also larger than this, relative to the window's mean
+    double z = 4;             ///< a difference is significant beyond z standard errors
+    double tolerance = 0.02;  ///< and only if it is also larger than this, relative to the window's mean
+    /// A change larger than this, relative to the window's mean, is a drift or a start-up whatever its error:
+    /// a trend raises the error estimate of its own series (its blocks look correlated, and few effective
+    /// samples make Student's threshold large), so that a smooth decay by a factor of 8 over 100 blocks
+    /// would otherwise pass as steady.
+    double evident = 0.2;
     std::size_t minBlocks = 8;  ///< fewer blocks cannot be judged
 };
 
