@@ -27,6 +27,9 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <sstream>
 #include <type_traits>
 
@@ -368,6 +371,83 @@ private:
         }
     }
 
+    /// Along one axis, what the cells below, at and above i's (index 0, 1, 2) bring to a rebuild's scan.
+    struct AxisAround {
+        std::ptrdiff_t words[3];  ///< the cell's index along the axis times the grid's step along it, in words
+        /// Its part of the cell's record: along the axis its offset in units of places less i's place, and its
+        /// part of the image code (the records of a cell's three axes add up to the cell's).
+        CellPlaces::Cell part[3];
+        /// The squared distance along the axis from i's centre to the cell, less the margin every centre may
+        /// stray from its cell (see noteStraying); 0 for i's own cell, and for all if centres strayed further.
+        double gap2[3];
+    };
+    AxisAround axisAround(int a, const int k[3], const Vec3& ci, std::uint32_t own) const {
+        AxisAround around;
+        const double w = grid_.width(a);
+        const double below = std::max(0.0, ci[a] - k[a] * w - 2 * cellMargin_);
+        const double above = std::max(0.0, (k[a] + 1) * w - ci[a] - 2 * cellMargin_);
+        around.gap2[0] = straying_ ? 0.0 : below * below;
+        around.gap2[1] = 0.0;
+        around.gap2[2] = straying_ ? 0.0 : above * above;
+        const int side = 1 << filterBits_;
+        const int mine = int(own >> ((2 - a) * filterBits_) & std::uint32_t(side - 1));
+        const int step[3] = {1, grid_.cells(0), grid_.cells(0) * grid_.cells(1)};
+        const std::ptrdiff_t stride = grid_.block(1) - grid_.block(0);
+#pragma GCC unroll 3
+        for (int d = 0; d < 3; ++d) {
+            int x = k[a] + d - 1, n = 0;
+            CellGrid::wrapIndex(x, n, grid_.cells(a));
+            around.words[d] = std::ptrdiff_t(x) * step[a] * stride;
+            around.part[d] = {0, 0, 0, ImageCode::term(a, n)};
+            (a == 0 ? around.part[d].x : a == 1 ? around.part[d].y : around.part[d].z) = (d - 1) * side - mine;
+        }
+        return around;
+    }
+
+    /// Two cells' records added field by field: in one SSE2 addition where there is one (GCC made four).
+    static CellPlaces::Cell add(const CellPlaces::Cell& a, const CellPlaces::Cell& b) {
+#ifdef __SSE2__
+        CellPlaces::Cell sum;
+        _mm_store_si128(reinterpret_cast<__m128i*>(&sum),
+                        _mm_add_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(&a)),
+                                      _mm_load_si128(reinterpret_cast<const __m128i*>(&b))));
+        return sum;
+#else
+        return {a.x + b.x, a.y + b.y, a.z + b.z, a.image + b.image};
+#endif
+    }
+
+    /// The first pass of a rebuild's scan: the blocks of the 27 cells around i's (cell coordinates k) that are
+    /// not wholly beyond the cutoff from i's centre (~7 of 26 are, on average: their centres could not be
+    /// listed anyway), each asked for, with what passPlacesAvx2 needs of it; returns how many. The cells are
+    /// taken in the order of CellGrid::forEachRowAround, then x, and without a branch: each is written, and
+    /// counted if within reach (a branch per cell was 16 mispredicted per rebuild). A block asked for and not
+    /// counted costs a prefetch. Per-axis parts are found once and summed per row and cell, a cell's offsets
+    /// and image code in one 16-byte record (a loop over axes and cells with a cell's fields in separate
+    /// arrays took ~1 500 instructions per rebuild).
+    int cellsWithinReach(std::uint32_t i, const int k[3], const std::uint32_t* blocks[27], CellPlaces& places) const {
+        const Vec3& ci = centre_[i].r;
+        const std::uint32_t own = placeOf(ci, k);
+        const AxisAround x = axisAround(0, k, ci, own), y = axisAround(1, k, ci, own), z = axisAround(2, k, ci, own);
+        const double reach2 = cutoff2_ * (1 + 1e-9);
+        const std::uint32_t* first = grid_.block(0);
+        int cells = 0;
+        for (int dz = 0; dz < 3; ++dz)
+            for (int dy = 0; dy < 3; ++dy) {
+                const std::uint32_t* row = first + (y.words[dy] + z.words[dz]);
+                const double gyz = z.gap2[dz] + y.gap2[dy];
+                const CellPlaces::Cell inRow = add(y.part[dy], z.part[dz]);
+#pragma GCC unroll 3
+                for (int dx = 0; dx < 3; ++dx) {
+                    blocks[cells] = row + x.words[dx];
+                    __builtin_prefetch(blocks[cells]);
+                    places.cell[cells] = add(inRow, x.part[dx]);
+                    cells += !(gyz + x.gap2[dx] > reach2);
+                }
+            }
+        return cells;
+    }
+
     /// A rebuild's scan: i's list gets every centre within the cutoff, in forEachNearbyCentre's order. Without
     /// a sliding boundary or AVX-512 it goes in three passes: the blocks of the cells within reach are asked
     /// for (prefetched), then their ids are read, each centre asked for as its id is read, then the distances
@@ -376,51 +456,9 @@ private:
     void appendNearbyCentres(std::uint32_t i, const int k[3]) {
         if (sliding_ || simdLevel_ == SimdLevel::Avx512) return forEachNearbyCentre(i, AppendWithinCutoff{*this, i});
         const std::uint32_t* blocks[27];
-        std::uint8_t images[27];
-        int cells = 0;
-        // Of the 26 cells around i's, those wholly beyond the cutoff from i's centre are left out (~7 of 26 on
-        // average): their centres could not be listed anyway. gap2[a][s] is the squared distance along axis
-        // a from i's centre to the cell on side s (0: below, 1: above), less the margin every centre may stray
-        // from its cell (see noteStraying); 0 if centres have strayed further (straying_).
-        double gap2[3][2];
+        CellPlaces places;  // for passPlacesAvx2; its image codes serve the scalar passes too
+        const int cells = cellsWithinReach(i, k, blocks, places);
         const Vec3& ci = centre_[i].r;
-        for (int a = 0; a < 3; ++a) {
-            const double w = grid_.width(a);
-            const double below = std::max(0.0, ci[a] - k[a] * w - 2 * cellMargin_);
-            const double above = std::max(0.0, (k[a] + 1) * w - ci[a] - 2 * cellMargin_);
-            gap2[a][0] = straying_ ? 0.0 : below * below;
-            gap2[a][1] = straying_ ? 0.0 : above * above;
-        }
-        const double reach2 = cutoff2_ * (1 + 1e-9);
-        // Per axis, the 3 cells' indices (wrapped), their part of the image code and of the gap. The 27 cells
-        // are then taken without a branch: each is written, and counted if within reach (a branch per cell
-        // was 16 mispredicted per rebuild). A block asked for and not counted costs a prefetch.
-        int index[3][3], code[3][3];
-        double gap[3][3];
-        CellPlaces places;  // for passPlacesAvx2
-        const std::uint32_t own = placeOf(ci, k);
-        const int side = 1 << filterBits_;
-        for (int a = 0; a < 3; ++a)
-            for (int d = -1; d <= 1; ++d) {
-                int x = k[a] + d, n = 0;
-                CellGrid::wrapIndex(x, n, grid_.cells(a));
-                index[a][d + 1] = x;
-                code[a][d + 1] = ImageCode::term(a, n);
-                places.axis[a][d + 1] = d * side - int(own >> ((2 - a) * filterBits_) & std::uint32_t(side - 1));
-                gap[a][d + 1] = d ? gap2[a][d > 0] : 0.0;
-            }
-        for (int dz = 0; dz < 3; ++dz)  // the order of CellGrid::forEachRowAround, then x
-            for (int dy = 0; dy < 3; ++dy) {
-                const double gyz = gap[2][dz] + gap[1][dy];
-                for (int dx = 0; dx < 3; ++dx) {
-                    blocks[cells] = grid_.block(std::size_t(grid_.index(index[0][dx], index[1][dy], index[2][dz])));
-                    images[cells] = std::uint8_t(code[0][dx] + code[1][dy] + code[2][dz]);
-                    places.offset[0][cells] = places.axis[0][dx], places.offset[1][cells] = places.axis[1][dy];
-                    places.offset[2][cells] = places.axis[2][dz], places.image[cells] = images[cells];
-                    __builtin_prefetch(blocks[cells]);
-                    cells += !(gyz + gap[0][dx] > reach2);
-                }
-            }
         const Centre* centres = centre_.data();
         std::uint32_t ends[27];
         // Scratch for 27 full cells (and a vector's tail), so the passes below write through plain pointers (a
@@ -443,7 +481,7 @@ private:
             for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
                 const std::uint32_t j = grid_.idOf(block[s]);
                 __builtin_prefetch(centres + j);
-                entries[found++] = Candidates::pack(j, images[c]);
+                entries[found++] = Candidates::pack(j, std::uint8_t(places.cell[c].image));
             }
             ends[c] = found;
         }
@@ -455,7 +493,8 @@ private:
         std::uint32_t* kept = kept_.data();
         std::uint32_t listed = 0;
         for (std::uint32_t c = 0, s = 0; c < std::uint32_t(cells); ++c) {
-            const int nx = ImageCode::nx(images[c]), ny = ImageCode::ny(images[c]), nz = ImageCode::nz(images[c]);
+            const std::uint8_t image = std::uint8_t(places.cell[c].image);
+            const int nx = ImageCode::nx(image), ny = ImageCode::ny(image), nz = ImageCode::nz(image);
             for (; s < ends[c]; ++s) {
                 const std::uint32_t j = Candidates::idOf(entries[s]);
                 kept[listed] = entries[s];  // written either way, counted if within the cutoff

@@ -50,8 +50,8 @@ RICOCHET_AVX2_TARGET std::uint32_t passPlacesAvx2(const std::uint32_t* const* bl
     for (int c = 0; c < cells; ++c) {
         const std::uint32_t* block = blocks[c];
         const int count = int(block[0]);
-        const __m256i ox = _mm256_set1_epi32(places.offset[0][c]), oy = _mm256_set1_epi32(places.offset[1][c]);
-        const __m256i oz = _mm256_set1_epi32(places.offset[2][c]), image = _mm256_set1_epi32(places.image[c]);
+        const __m256i ox = _mm256_set1_epi32(places.cell[c].x), oy = _mm256_set1_epi32(places.cell[c].y);
+        const __m256i oz = _mm256_set1_epi32(places.cell[c].z), image = _mm256_set1_epi32(places.cell[c].image);
         for (int g = 0; g < count; g += 8) {  // reads at most kReadAhead words past the block, which the grid allows
             const __m256i words = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(block + 1 + g));
             const __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(count - g), lane);

@@ -11,11 +11,13 @@
 
 namespace ricochet::neighbour_list {
 
-/// What passPlacesAvx2 needs of the cells a rebuild scans: per axis, each cell's offset in units of its
-/// places less i's place (axis: for the three cells below, at and above i's), and its image code.
+/// What passPlacesAvx2 needs of the cells a rebuild scans: per cell, its offset along each axis in units of
+/// places less i's place, and its image code (one 16-byte record, written at once).
 struct CellPlaces {
-    int axis[3][3];
-    std::int32_t offset[3][27], image[27];
+    struct alignas(16) Cell {
+        std::int32_t x, y, z, image;
+    };
+    Cell cell[27];
 };
 
 /// The places of the grid's words: bits per axis, the unit along each axis, the squared cutoff a hair larger
