@@ -47,16 +47,15 @@ inline double sphereExitTime(double dx, double dy, double dz, double vx, double 
     const double room = radius2 - ((dx * dx + dy * dy) + dz * dz);
     if (room <= 0) return t;
     const double root = std::sqrt(q * q + v2 * room);
-    // One division of selected operands: the same operations as (root - q) / v2 or room / (q + root), without a
-    // branch on the sign of q (a coin toss, mispredicted 1.2 times per collision). Selected with SSE2 masks: GCC
-    // turns a select of doubles back into a branch.
+    // (root - q) / v2 or room / (q + root) by the sign of q, without a branch on it (a coin toss, mispredicted 1.2
+    // times per collision): both quotients in one two-lane division, the one wanted kept by an SSE2 mask (GCC
+    // turns a select of doubles back into a branch): ~8 instructions fewer than selecting the operands of one.
 #ifdef __SSE2__
+    const __m128d quotients = _mm_div_pd(_mm_setr_pd(root - q, room), _mm_setr_pd(v2, q + root));
     const __m128d inward = _mm_cmple_sd(_mm_set_sd(q), _mm_setzero_pd());
-    const __m128d numerator =
-        _mm_or_pd(_mm_and_pd(inward, _mm_set_sd(root - q)), _mm_andnot_pd(inward, _mm_set_sd(room)));
-    const __m128d denominator =
-        _mm_or_pd(_mm_and_pd(inward, _mm_set_sd(v2)), _mm_andnot_pd(inward, _mm_set_sd(q + root)));
-    return t + _mm_cvtsd_f64(_mm_div_sd(numerator, denominator));
+    const __m128d chosen =
+        _mm_or_pd(_mm_and_pd(inward, quotients), _mm_andnot_pd(inward, _mm_unpackhi_pd(quotients, quotients)));
+    return t + _mm_cvtsd_f64(chosen);
 #else
     return t + (q <= 0 ? (root - q) / v2 : room / (q + root));
 #endif
