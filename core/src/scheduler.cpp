@@ -286,10 +286,11 @@ void Scheduler::prefetchAhead(std::uint32_t i) {
         for (const Output* o : prefetchHooks_) o->prefetch(k), o->prefetch(e.partner);
     });
     // The partner's candidates, unless the partner has moved on (a stale event: it will not predict now). Its
-    // record was asked for two buckets ago.
+    // record and node were asked for two buckets ago. When its own event is this one seen from its side (62 %
+    // of collisions at N = 32 000), the look-ahead took it for one of the events ahead and asked for them then.
     const ScheduledEvent& e = queue_.payload(i);
     if (e.kind == PendingEvent::Pair && sys_.particles[e.partner].count == e.partnerCount) {
-        sys_.neighbourhood->prefetchCandidates(e.partner);
+        if (!isMirrorOf(e.partner, i)) sys_.neighbourhood->prefetchCandidates(e.partner);
         queue_.prefetchUnlink(e.partner);
     }
     if (soonCount_) drainCandidatePrefetches();

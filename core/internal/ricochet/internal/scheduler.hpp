@@ -96,6 +96,11 @@ private:
     void predictWithLocals(std::uint32_t i, double crossing, std::uint32_t data);
     void executeLocalEvent(std::uint32_t i, const ScheduledEvent& e);
     void prefetchAhead(std::uint32_t i);
+    /// Whether j's pending event is the pair event with i (i's own seen from j's side).
+    bool isMirrorOf(std::uint32_t j, std::uint32_t i) const {
+        const ScheduledEvent& e = queue_.payload(j);
+        return e.kind == PendingEvent::Pair && e.partner == i;
+    }
     /// Queues k's candidates' records for drainCandidatePrefetches (spread prefetches only).
     void prefetchCandidatesSoon(std::uint32_t k);
     void drainCandidatePrefetches();
