@@ -88,7 +88,13 @@ public:
     }
     /// The same cell's coordinates.
     void coordsOfPosition(const Vec3& r, int k[3]) const {
-        for (int a = 0; a < 3; ++a) k[a] = std::clamp(int(std::floor(r[a] / width_[a])), 0, n_[a] - 1);
+        for (int a = 0; a < 3; ++a) k[a] = floorWithin(r[a] / width_[a], n_[a] - 1);
+    }
+    /// The floor of x clamped to [0, top] (0 for NaN). Clamped first, the truncation of the conversion is the
+    /// floor: std::floor, without SSE4.1, takes ~10 instructions.
+    static int floorWithin(double x, int top) {
+        const double most = double(top);
+        return int(x > 0.0 ? (x < most ? x : most) : 0.0);
     }
     /// Calls visit(y, z, ny, nz, centre) for the 9 rows along x around cell coordinates k: y and z folded into
     /// the grid, ny and nz the periodic images they came from, `centre` for k's own row.

@@ -128,14 +128,15 @@ public:
         lists_.startRebuild(i);
         int k[3];
         placeCentre(i, p.r, k);
+        const std::uint32_t place = placeOf(centre_[i].r, k);
         if (sliding_) window_[i] = currentWindow(now);  // all 0 otherwise (a random line less per rebuild)
         // A scan by places reads i's new centre, not its word in the grid: the grid learns i's new cell after
         // it, when i's block has been asked for with the others (moved first, the word's write waited for that
         // line alone: 300 cycles a rebuild at N = 32 000). Other scans find the cells through the grid.
         const bool byPlaces = scansByPlaces();
-        if (!byPlaces) moveInGrid(i, k);
-        appendNearbyCentres(i, k);
-        if (byPlaces) moveInGrid(i, k);
+        if (!byPlaces) moveInGrid(i, k, place);
+        appendNearbyCentres(i, k, place);
+        if (byPlaces) moveInGrid(i, k, place);
         lists_.updatePartners(i);
         prefetchCandidates(i);  // the new partners' records, which the prediction that follows reads
         return false;           // the trajectory (up to images) is unchanged: partners' predictions stay valid
@@ -425,9 +426,9 @@ private:
     /// counted costs a prefetch. Per-axis parts are found once and summed per row and cell, a cell's offsets
     /// and image code in one 16-byte record (a loop over axes and cells with a cell's fields in separate
     /// arrays took ~1 500 instructions per rebuild).
-    int cellsWithinReach(std::uint32_t i, const int k[3], const std::uint32_t* blocks[27], CellPlaces& places) const {
+    int cellsWithinReach(std::uint32_t i, const int k[3], std::uint32_t own, const std::uint32_t* blocks[27],
+                         CellPlaces& places) const {
         const Vec3& ci = centre_[i].r;
-        const std::uint32_t own = placeOf(ci, k);
         const AxisAround x = axisAround(0, k, ci, own), y = axisAround(1, k, ci, own), z = axisAround(2, k, ci, own);
         const double reach2 = cutoff2_ * (1 + 1e-9);
         const std::uint32_t* first = grid_.block(0);
@@ -453,11 +454,11 @@ private:
     /// for (prefetched), then their ids are read, each centre asked for as its id is read, then the distances
     /// are compared. In one pass the processor discarded the loads it had started for the next centres at
     /// each unpredictable comparison, and for the next cells at each cell's end.
-    void appendNearbyCentres(std::uint32_t i, const int k[3]) {
+    void appendNearbyCentres(std::uint32_t i, const int k[3], std::uint32_t own) {
         if (sliding_ || simdLevel_ == SimdLevel::Avx512) return forEachNearbyCentre(i, AppendWithinCutoff{*this, i});
         const std::uint32_t* blocks[27];
         CellPlaces places;  // for passPlacesAvx2; its image codes serve the scalar passes too
-        const int cells = cellsWithinReach(i, k, blocks, places);
+        const int cells = cellsWithinReach(i, k, own, blocks, places);
         const Vec3& ci = centre_[i].r;
         const Centre* centres = centre_.data();
         std::uint32_t ends[27];
@@ -612,14 +613,14 @@ private:
     bool scansByPlaces() const { return filterBits_ && !straying_; }
 
     /// The place of centre c in its cell: per axis, the floor of its position in the cell in units of
-    /// width / 2^filterBits_, packed x, y, z from the top (0 without places).
+    /// width / 2^filterBits_, clamped to [0, 2^filterBits_ - 1], packed x, y, z from the top (0 without places).
     std::uint32_t placeOf(const Vec3& c, const int k[3]) const {
         if (!filterBits_) return 0;
-        const double top = double((1 << filterBits_) - 1);
+        const int top = (1 << filterBits_) - 1;
         std::uint32_t place = 0;
         for (int a = 0; a < 3; ++a) {
-            const double units = std::floor((c[a] - k[a] * grid_.width(a)) * inverseUnit_[a]);
-            place = (place << filterBits_) | std::uint32_t(std::clamp(units, 0.0, top));
+            const double units = (c[a] - k[a] * grid_.width(a)) * inverseUnit_[a];
+            place = (place << filterBits_) | std::uint32_t(CellGrid::floorWithin(units, top));
         }
         return place;
     }
@@ -636,8 +637,9 @@ private:
         grid_.coordsOfPosition(r, k);
         noteStraying(i, k);
     }
-    void moveInGrid(std::uint32_t i, const int k[3]) {
-        grid_.move(i, std::uint32_t(grid_.index(k[0], k[1], k[2])), placeOf(centre_[i].r, k));
+    /// The grid learns i's cell (coordinates k) and place (placeOf its centre).
+    void moveInGrid(std::uint32_t i, const int k[3], std::uint32_t place) {
+        grid_.move(i, std::uint32_t(grid_.index(k[0], k[1], k[2])), place);
     }
     /// Saved centres are positions of particles inside the box (wrapped): one outside it is an edit gone wrong.
     void refuseOutsideTheBox(std::uint32_t i) const {
