@@ -6,6 +6,9 @@
 
 #include <cmath>
 #include <cstddef>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -130,12 +133,21 @@ public:
     }
     /// Turns dr, dv into those of the nearest image of j at local time t.
     void minimumImage(Vec3& dr, Vec3& dv, double t) const {
-        const int ny = int(std::rint(dr.y() / length_.y()));
+        const int ny = nearestInt(dr.y() / length_.y());
         const double d = ny != 0 ? offset(t) : 0.0;
         const double x = dr.x() - ny * d;
-        const int nx = int(std::rint(x / length_.x()));
-        const int nz = int(std::rint(dr.z() / length_.z()));
+        const int nx = nearestInt(x / length_.x());
+        const int nz = nearestInt(dr.z() / length_.z());
         applyImage(dr, dv, nx, ny, nz, d);
+    }
+    /// int(std::rint(x)): with SSE2 one conversion, which rounds as rint does (in the current rounding mode);
+    /// GCC's inline rint without SSE4.1 takes ~8 instructions.
+    static int nearestInt(double x) {
+#ifdef __SSE2__
+        return _mm_cvtsd_si32(_mm_set_sd(x));
+#else
+        return int(std::rint(x));
+#endif
     }
     /// Particle p, streamed to time t, leaves the box through the face of `axis` in `direction` (+1/-1):
     /// put it back inside, adjusting velocity for sliding images.
