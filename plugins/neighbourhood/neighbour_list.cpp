@@ -293,6 +293,10 @@ private:
             inverseUnit_[a] = (1 << filterBits_) / grid_.width(a);
         }
         filterLimit2_ = float(cutoff * cutoff * (1 + 1e-5));
+        cubeLimit2_ = 0;
+        const double unit = grid_.width(0) / (1 << filterBits_);
+        if (filterBits_ && grid_.width(1) == grid_.width(0) && grid_.width(2) == grid_.width(0))
+            cubeLimit2_ = std::int32_t(std::min(std::floor(cutoff * cutoff * (1 + 1e-5) / (unit * unit)), 1e9));
         windowMargin_ = 1e-9 * L.x();
         cellMargin_ = 1e-9 * std::max({L.x(), L.y(), L.z()});
     }
@@ -471,7 +475,7 @@ private:
 #ifdef RICOCHET_AVX2
         if (scansByPlaces()) {
             const neighbour_list::PlaceFilter filter{
-                filterBits_, {unit_[0], unit_[1], unit_[2]}, filterLimit2_, grid_.tagBits()};
+                filterBits_, {unit_[0], unit_[1], unit_[2]}, filterLimit2_, grid_.tagBits(), cubeLimit2_};
             const std::uint32_t passed = neighbour_list::passPlacesAvx2(blocks, places, cells, filter, entries);
             return lists_.assign(i, kept_.data(), keepWithinCutoffAvx2(i, entries, passed));
         }
@@ -687,12 +691,13 @@ private:
     /// keepWithinCutoffAvx2; AVX-512: appendWithinAvx512 per cell; scalar otherwise).
     SimdLevel simdLevel_;
     double cutoff2_ = 0, exitRadius2_ = 0, windowMargin_ = 0, cellMargin_ = 0;
-    /// Places (passPlacesAvx2): bits per axis (0: none), the unit along each axis, and the squared cutoff a hair
-    /// larger, in floats.
+    /// Places (passPlacesAvx2): bits per axis (0: none), the unit along each axis, the squared cutoff a hair
+    /// larger, in floats, and with cubic cells in squared units (PlaceFilter::cubeLimit2).
     int filterBits_ = 0;
     float unit_[3] = {1, 1, 1};
     double inverseUnit_[3] = {1, 1, 1};
     float filterLimit2_ = 0;
+    std::int32_t cubeLimit2_ = 0;
     bool straying_ = false;  ///< a centre lies farther than cellMargin_ outside its cell (see noteStraying)
     bool sliding_ = false;
     // Per particle (saved): the centre of its bounding sphere, the sequence number of its last rebuild, and

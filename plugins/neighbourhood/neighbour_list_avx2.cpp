@@ -16,6 +16,71 @@ RICOCHET_AVX2_TARGET __m256 leastApartAvx2(__m256i place, __m256i offset, __m256
     return _mm256_mul_ps(_mm256_cvtepi32_ps(least), unit);
 }
 
+/// Along one axis, the least distance max(|place + offset| - 1, 0) squared, in squared units.
+RICOCHET_AVX2_TARGET __m256i leastApart2Avx2(__m256i place, __m256i offset) {
+    const __m256i apart = _mm256_abs_epi32(_mm256_add_epi32(place, offset));
+    const __m256i least = _mm256_max_epi32(_mm256_sub_epi32(apart, _mm256_set1_epi32(1)), _mm256_setzero_si256());
+    return _mm256_mullo_epi32(least, least);
+}
+
+/// passPlacesAvx2 with kBits bits of place per axis and the ids above 3 * kBits (0: as `filter` says); with
+/// kCube, the sums of whole squared units are compared with filter.cubeLimit2, 6 vector operations fewer
+/// per 8 centres than in floats (a centre within the cutoff passes either way: the last pass decides).
+template <int kBits, bool kCube>
+RICOCHET_AVX2_TARGET std::uint32_t passPlaces(const std::uint32_t* const* blocks, const CellPlaces& places, int cells,
+                                              const PlaceFilter& filter, std::uint32_t* entries) {
+    // For each 8-bit mask, the lanes of its set bits in order (the rest 0): a left-pack by vpermd.
+    alignas(16) static constexpr auto kLeftPack8 = [] {
+        struct Table {
+            std::uint8_t lanes[256][8];
+        } t{};
+        for (int m = 0; m < 256; ++m)
+            for (int lane = 0, out = 0; lane < 8; ++lane)
+                if (m & (1 << lane)) t.lanes[m][out++] = std::uint8_t(lane);
+        return t;
+    }();
+    const int bits = kBits ? kBits : filter.bits, tagBits = kBits ? 3 * kBits : filter.tagBits;
+    const __m256i mask = _mm256_set1_epi32((1 << bits) - 1);
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256 ux = _mm256_set1_ps(filter.unit[0]), uy = _mm256_set1_ps(filter.unit[1]),
+                 uz = _mm256_set1_ps(filter.unit[2]);
+    const __m256 limit = _mm256_set1_ps(filter.limit2);
+    const __m256i cubeLimit = _mm256_set1_epi32(filter.cubeLimit2 + 1);  // "least2 <= cubeLimit2"
+    std::uint32_t found = 0;
+    for (int c = 0; c < cells; ++c) {
+        const std::uint32_t* block = blocks[c];
+        const int count = int(block[0]);
+        const __m256i ox = _mm256_set1_epi32(places.cell[c].x), oy = _mm256_set1_epi32(places.cell[c].y);
+        const __m256i oz = _mm256_set1_epi32(places.cell[c].z), image = _mm256_set1_epi32(places.cell[c].image);
+        for (int g = 0; g < count; g += 8) {  // reads at most kReadAhead words past the block, which the grid allows
+            const __m256i words = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(block + 1 + g));
+            const __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(count - g), lane);
+            const __m256i px = _mm256_and_si256(_mm256_srli_epi32(words, 2 * bits), mask);
+            const __m256i py = _mm256_and_si256(_mm256_srli_epi32(words, bits), mask), pz = _mm256_and_si256(words, mask);
+            __m256i pass;
+            if constexpr (kCube) {
+                const __m256i least2 = _mm256_add_epi32(
+                    _mm256_add_epi32(leastApart2Avx2(px, ox), leastApart2Avx2(py, oy)), leastApart2Avx2(pz, oz));
+                pass = _mm256_and_si256(_mm256_cmpgt_epi32(cubeLimit, least2), live);
+            } else {
+                const __m256 ex = leastApartAvx2(px, ox, ux), ey = leastApartAvx2(py, oy, uy), ez = leastApartAvx2(pz, oz, uz);
+                const __m256 least2 =
+                    _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ex, ex), _mm256_mul_ps(ey, ey)), _mm256_mul_ps(ez, ez));
+                pass = _mm256_and_si256(_mm256_castps_si256(_mm256_cmp_ps(least2, limit, _CMP_LT_OQ)), live);
+            }
+            const unsigned keep = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(pass)));
+            const __m256i packed =
+                _mm256_or_si256(_mm256_slli_epi32(_mm256_srli_epi32(words, tagBits), Candidates::kImageBits), image);
+            const __m256i control =
+                _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(kLeftPack8.lanes[keep])));
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(entries + found),
+                                _mm256_permutevar8x32_epi32(packed, control));
+            found += unsigned(__builtin_popcount(keep));
+        }
+    }
+    return found;
+}
+
 }  // namespace
 
 /// The middle pass of NeighbourList::appendNearbyCentres with places (filter.bits of them per axis): the
@@ -28,50 +93,16 @@ RICOCHET_AVX2_TARGET __m256 leastApartAvx2(__m256i place, __m256i offset, __m256
 /// without places. Returns how many were written to `entries`, in the order of the scalar pass.
 RICOCHET_AVX2_TARGET std::uint32_t passPlacesAvx2(const std::uint32_t* const* blocks, const CellPlaces& places,
                                                   int cells, const PlaceFilter& filter, std::uint32_t* entries) {
-    // For each 8-bit mask, the lanes of its set bits in order (the rest 0): a left-pack by vpermd.
-    alignas(16) static constexpr auto kLeftPack8 = [] {
-        struct Table {
-            std::uint8_t lanes[256][8];
-        } t{};
-        for (int m = 0; m < 256; ++m)
-            for (int lane = 0, out = 0; lane < 8; ++lane)
-                if (m & (1 << lane)) t.lanes[m][out++] = std::uint8_t(lane);
-        return t;
-    }();
-    const int bits = filter.bits;
-    const __m256i mask = _mm256_set1_epi32((1 << bits) - 1);
-    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256 ux = _mm256_set1_ps(filter.unit[0]), uy = _mm256_set1_ps(filter.unit[1]),
-                 uz = _mm256_set1_ps(filter.unit[2]);
-    const __m256 limit = _mm256_set1_ps(filter.limit2);
-    const __m128i idShift = _mm_cvtsi32_si128(filter.tagBits), yShift = _mm_cvtsi32_si128(bits),
-                  xShift = _mm_cvtsi32_si128(2 * bits);
-    std::uint32_t found = 0;
-    for (int c = 0; c < cells; ++c) {
-        const std::uint32_t* block = blocks[c];
-        const int count = int(block[0]);
-        const __m256i ox = _mm256_set1_epi32(places.cell[c].x), oy = _mm256_set1_epi32(places.cell[c].y);
-        const __m256i oz = _mm256_set1_epi32(places.cell[c].z), image = _mm256_set1_epi32(places.cell[c].image);
-        for (int g = 0; g < count; g += 8) {  // reads at most kReadAhead words past the block, which the grid allows
-            const __m256i words = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(block + 1 + g));
-            const __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(count - g), lane);
-            const __m256 ex = leastApartAvx2(_mm256_and_si256(_mm256_srl_epi32(words, xShift), mask), ox, ux);
-            const __m256 ey = leastApartAvx2(_mm256_and_si256(_mm256_srl_epi32(words, yShift), mask), oy, uy);
-            const __m256 ez = leastApartAvx2(_mm256_and_si256(words, mask), oz, uz);
-            const __m256 least2 =
-                _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ex, ex), _mm256_mul_ps(ey, ey)), _mm256_mul_ps(ez, ez));
-            const __m256 pass = _mm256_and_ps(_mm256_cmp_ps(least2, limit, _CMP_LT_OQ), _mm256_castsi256_ps(live));
-            const unsigned keep = unsigned(_mm256_movemask_ps(pass));
-            const __m256i packed =
-                _mm256_or_si256(_mm256_slli_epi32(_mm256_srl_epi32(words, idShift), Candidates::kImageBits), image);
-            const __m256i control =
-                _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(kLeftPack8.lanes[keep])));
-            _mm256_storeu_si256(reinterpret_cast<__m256i*>(entries + found),
-                                _mm256_permutevar8x32_epi32(packed, control));
-            found += unsigned(__builtin_popcount(keep));
-        }
+    // The widths of places that occur (2 to 4 bits, the ids in the words' other bits) get shifts by constants:
+    // counts in registers are spilled, and reloaded at every step (~10 instructions per collision).
+    const bool cube = filter.cubeLimit2 > 0;
+    if (filter.tagBits == 3 * filter.bits) switch (filter.bits) {
+        case 4: return (cube ? passPlaces<4, true> : passPlaces<4, false>)(blocks, places, cells, filter, entries);
+        case 3: return (cube ? passPlaces<3, true> : passPlaces<3, false>)(blocks, places, cells, filter, entries);
+        case 2: return (cube ? passPlaces<2, true> : passPlaces<2, false>)(blocks, places, cells, filter, entries);
+        default: break;
     }
-    return found;
+    return (cube ? passPlaces<0, true> : passPlaces<0, false>)(blocks, places, cells, filter, entries);
 }
 
 /// The last pass of NeighbourList::appendNearbyCentres, 4 centres at a time in one run over all the cells (the scalar

@@ -21,12 +21,15 @@ struct CellPlaces {
 };
 
 /// The places of the grid's words: bits per axis, the unit along each axis, the squared cutoff a hair larger
-/// (all in floats), and where the id starts in a word.
+/// (all in floats), and where the id starts in a word. Where the unit is the same along all three axes,
+/// cubeLimit2 is the squared cutoff a hair larger in squared units, rounded down (0 otherwise): the least
+/// distances are then compared as whole numbers.
 struct PlaceFilter {
     int bits;
     float unit[3];
     float limit2;
     int tagBits;
+    std::int32_t cubeLimit2;
 };
 
 /// The centres a scan compares with particle i's: x y z and a fourth double each, from `base`; i's centre
