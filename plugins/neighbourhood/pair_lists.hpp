@@ -46,7 +46,14 @@ inline double sphereExitTime(double dx, double dy, double dz, double vx, double 
     const double q = (dx * vx + dy * vy) + dz * vz;
     const double room = radius2 - ((dx * dx + dy * dy) + dz * dz);
     if (room <= 0) return t;
+#ifdef __SSE2__
+    // The root of a sum that is never negative (room > 0): the instruction alone, without std::sqrt's test for
+    // a negative operand (errno), which kept a call and a stack frame in nextEvent.
+    const __m128d sum = _mm_set_sd(q * q + v2 * room);
+    const double root = _mm_cvtsd_f64(_mm_sqrt_sd(sum, sum));
+#else
     const double root = std::sqrt(q * q + v2 * room);
+#endif
     // (root - q) / v2 or room / (q + root) by the sign of q, without a branch on it (a coin toss, mispredicted 1.2
     // times per collision): both quotients in one two-lane division, the one wanted kept by an SSE2 mask (GCC
     // turns a select of doubles back into a branch): ~8 instructions fewer than selecting the operands of one.
