@@ -57,7 +57,7 @@ def read_profile(path):
 
 def demangled_base(fn):
     """`ns::Class::method(args) const` -> `Class::method`; C names stay as they are."""
-    fn = re.sub(r'\(.*$', '', fn)
+    fn = re.sub(r'\(.*$', '', fn.replace('(anonymous namespace)::', ''))
     fn = re.sub(r'<[^<>]*>', '', re.sub(r'<[^<>]*>', '', fn))
     parts = fn.split('::')
     return '::'.join(parts[-2:]) if len(parts) > 1 else fn
