@@ -111,11 +111,17 @@ RICOCHET_AVX2_TARGET PairEvent predictAvx2(const System& system, std::uint32_t i
         const __m256d hi3 = _mm256_unpackhi_pd(_mm256_loadu_pd(e + 4), _mm256_loadu_pd(f + 4));
         const __m256d qy = _mm256_permute2f128_pd(lo2, lo3, 0x20), qz = _mm256_permute2f128_pd(hi2, hi3, 0x20);
         const __m256d tau = _mm256_sub_pd(vNow, _mm256_permute2f128_pd(lo2, lo3, 0x31));
-        __m256d dx = _mm256_sub_pd(rx, _mm256_add_pd(px, _mm256_mul_pd(qx, tau)));
-        __m256d dy = _mm256_sub_pd(ry, _mm256_add_pd(py, _mm256_mul_pd(qy, tau)));
-        __m256d dz = _mm256_sub_pd(rz, _mm256_add_pd(pz, _mm256_mul_pd(qz, tau)));
-        __m256d ux = _mm256_sub_pd(vx, qx), uy = _mm256_sub_pd(vy, qy), uz = _mm256_sub_pd(vz, qz);
-        if (imaged) {  // as Boundary::applyImage; subtracting +0 leaves the other lanes' bits unchanged
+        // The differences are taken the other way round (candidate less i): i's coordinates, for which there are
+        // no registers left, are then read where they were spilled, as the operands of the subtractions. Each
+        // difference is the exact negation of the scalar loop's (rounding to nearest is symmetric), and every
+        // product below multiplies two differences (d . u, d . d, u . u), so the negations cancel and each
+        // product and sum has the scalar loop's bits, but for the sign of a zero sum, which only the
+        // comparisons with 0 see, alike.
+        __m256d dx = _mm256_sub_pd(_mm256_add_pd(px, _mm256_mul_pd(qx, tau)), rx);
+        __m256d dy = _mm256_sub_pd(_mm256_add_pd(py, _mm256_mul_pd(qy, tau)), ry);
+        __m256d dz = _mm256_sub_pd(_mm256_add_pd(pz, _mm256_mul_pd(qz, tau)), rz);
+        __m256d ux = _mm256_sub_pd(qx, vx), uy = _mm256_sub_pd(qy, vy), uz = _mm256_sub_pd(qz, vz);
+        if (imaged) {  // as Boundary::applyImage, negated; adding +0 leaves the other lanes' nonzero bits unchanged
             const __m256d nx =
                 _mm256_setr_pd(shifts.nx[image[0]], shifts.nx[image[1]], shifts.nx[image[2]], shifts.nx[image[3]]);
             const __m256d ny =
@@ -123,11 +129,11 @@ RICOCHET_AVX2_TARGET PairEvent predictAvx2(const System& system, std::uint32_t i
             const __m256d nz =
                 _mm256_setr_pd(shifts.nz[image[0]], shifts.nz[image[1]], shifts.nz[image[2]], shifts.nz[image[3]]);
             const Vec3& L = box.length();
-            dx = _mm256_sub_pd(dx, _mm256_mul_pd(ny, _mm256_set1_pd(offsetNow)));
-            dy = _mm256_sub_pd(dy, _mm256_mul_pd(ny, _mm256_set1_pd(L.y())));
-            ux = _mm256_sub_pd(ux, _mm256_mul_pd(ny, _mm256_set1_pd(box.slidingVelocity())));
-            dx = _mm256_sub_pd(dx, _mm256_mul_pd(nx, _mm256_set1_pd(L.x())));
-            dz = _mm256_sub_pd(dz, _mm256_mul_pd(nz, _mm256_set1_pd(L.z())));
+            dx = _mm256_add_pd(dx, _mm256_mul_pd(ny, _mm256_set1_pd(offsetNow)));
+            dy = _mm256_add_pd(dy, _mm256_mul_pd(ny, _mm256_set1_pd(L.y())));
+            ux = _mm256_add_pd(ux, _mm256_mul_pd(ny, _mm256_set1_pd(box.slidingVelocity())));
+            dx = _mm256_add_pd(dx, _mm256_mul_pd(nx, _mm256_set1_pd(L.x())));
+            dz = _mm256_add_pd(dz, _mm256_mul_pd(nz, _mm256_set1_pd(L.z())));
         }
         const __m256d rv =
             _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, ux), _mm256_mul_pd(dy, uy)), _mm256_mul_pd(dz, uz));
