@@ -386,6 +386,7 @@ private:
         /// stray from its cell (see noteStraying); 0 for i's own cell, and for all if centres strayed further.
         double gap2[3];
     };
+    /// The parts along axis a of the cells around i's (cell coordinates k; i's centre ci, whose place is own).
     AxisAround axisAround(int a, const int k[3], const Vec3& ci, std::uint32_t own) const {
         AxisAround around;
         const double w = grid_.width(a);
@@ -409,7 +410,8 @@ private:
         return around;
     }
 
-    /// Two cells' records added field by field: in one SSE2 addition where there is one (GCC made four).
+    /// Two cells' records added field by field: in one SSE2 addition where there is one (GCC makes four of the
+    /// plain sum).
     static CellPlaces::Cell add(const CellPlaces::Cell& a, const CellPlaces::Cell& b) {
 #ifdef __SSE2__
         CellPlaces::Cell sum;
@@ -428,8 +430,8 @@ private:
     /// taken in the order of CellGrid::forEachRowAround, then x, and without a branch: each is written, and
     /// counted if within reach (a branch per cell was 16 mispredicted per rebuild). A block asked for and not
     /// counted costs a prefetch. Per-axis parts are found once and summed per row and cell, a cell's offsets
-    /// and image code in one 16-byte record (a loop over axes and cells with a cell's fields in separate
-    /// arrays took ~1 500 instructions per rebuild).
+    /// and image code in one 16-byte record: with the rest of the scan's set-up ~900 instructions per rebuild,
+    /// against ~1 600 for a loop over axes and cells writing each field of a cell to an array of its own.
     int cellsWithinReach(std::uint32_t i, const int k[3], std::uint32_t own, const std::uint32_t* blocks[27],
                          CellPlaces& places) const {
         const Vec3& ci = centre_[i].r;
@@ -457,7 +459,8 @@ private:
     /// a sliding boundary or AVX-512 it goes in three passes: the blocks of the cells within reach are asked
     /// for (prefetched), then their ids are read, each centre asked for as its id is read, then the distances
     /// are compared. In one pass the processor discarded the loads it had started for the next centres at
-    /// each unpredictable comparison, and for the next cells at each cell's end.
+    /// each unpredictable comparison, and for the next cells at each cell's end. k: the coordinates of i's
+    /// cell; own: the place of i's centre in it (placeOf).
     void appendNearbyCentres(std::uint32_t i, const int k[3], std::uint32_t own) {
         if (sliding_ || simdLevel_ == SimdLevel::Avx512) return forEachNearbyCentre(i, AppendWithinCutoff{*this, i});
         const std::uint32_t* blocks[27];

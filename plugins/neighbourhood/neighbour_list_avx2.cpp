@@ -56,14 +56,16 @@ RICOCHET_AVX2_TARGET std::uint32_t passPlaces(const std::uint32_t* const* blocks
             const __m256i words = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(block + 1 + g));
             const __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(count - g), lane);
             const __m256i px = _mm256_and_si256(_mm256_srli_epi32(words, 2 * bits), mask);
-            const __m256i py = _mm256_and_si256(_mm256_srli_epi32(words, bits), mask), pz = _mm256_and_si256(words, mask);
+            const __m256i py = _mm256_and_si256(_mm256_srli_epi32(words, bits), mask),
+                          pz = _mm256_and_si256(words, mask);
             __m256i pass;
             if constexpr (kCube) {
                 const __m256i least2 = _mm256_add_epi32(
                     _mm256_add_epi32(leastApart2Avx2(px, ox), leastApart2Avx2(py, oy)), leastApart2Avx2(pz, oz));
                 pass = _mm256_and_si256(_mm256_cmpgt_epi32(cubeLimit, least2), live);
             } else {
-                const __m256 ex = leastApartAvx2(px, ox, ux), ey = leastApartAvx2(py, oy, uy), ez = leastApartAvx2(pz, oz, uz);
+                const __m256 ex = leastApartAvx2(px, ox, ux), ey = leastApartAvx2(py, oy, uy),
+                             ez = leastApartAvx2(pz, oz, uz);
                 const __m256 least2 =
                     _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ex, ex), _mm256_mul_ps(ey, ey)), _mm256_mul_ps(ez, ez));
                 pass = _mm256_and_si256(_mm256_castps_si256(_mm256_cmp_ps(least2, limit, _CMP_LT_OQ)), live);
@@ -96,12 +98,13 @@ RICOCHET_AVX2_TARGET std::uint32_t passPlacesAvx2(const std::uint32_t* const* bl
     // The widths of places that occur (2 to 4 bits, the ids in the words' other bits) get shifts by constants:
     // counts in registers are spilled, and reloaded at every step (~10 instructions per collision).
     const bool cube = filter.cubeLimit2 > 0;
-    if (filter.tagBits == 3 * filter.bits) switch (filter.bits) {
-        case 4: return (cube ? passPlaces<4, true> : passPlaces<4, false>)(blocks, places, cells, filter, entries);
-        case 3: return (cube ? passPlaces<3, true> : passPlaces<3, false>)(blocks, places, cells, filter, entries);
-        case 2: return (cube ? passPlaces<2, true> : passPlaces<2, false>)(blocks, places, cells, filter, entries);
-        default: break;
-    }
+    const bool usual = filter.tagBits == 3 * filter.bits;
+    if (usual && filter.bits == 4)
+        return (cube ? passPlaces<4, true> : passPlaces<4, false>)(blocks, places, cells, filter, entries);
+    if (usual && filter.bits == 3)
+        return (cube ? passPlaces<3, true> : passPlaces<3, false>)(blocks, places, cells, filter, entries);
+    if (usual && filter.bits == 2)
+        return (cube ? passPlaces<2, true> : passPlaces<2, false>)(blocks, places, cells, filter, entries);
     return (cube ? passPlaces<0, true> : passPlaces<0, false>)(blocks, places, cells, filter, entries);
 }
 
