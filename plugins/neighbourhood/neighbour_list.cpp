@@ -27,6 +27,9 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <sstream>
 #include <type_traits>
 
@@ -126,14 +129,15 @@ public:
         lists_.startRebuild(i);
         int k[3];
         placeCentre(i, p.r, k);
+        const std::uint32_t place = placeOf(centre_[i].r, k);
         if (sliding_) window_[i] = currentWindow(now);  // all 0 otherwise (a random line less per rebuild)
         // A scan by places reads i's new centre, not its word in the grid: the grid learns i's new cell after
         // it, when i's block has been asked for with the others (moved first, the word's write waited for that
         // line alone: 300 cycles a rebuild at N = 32 000). Other scans find the cells through the grid.
         const bool byPlaces = scansByPlaces();
-        if (!byPlaces) moveInGrid(i, k);
-        appendNearbyCentres(i, k);
-        if (byPlaces) moveInGrid(i, k);
+        if (!byPlaces) moveInGrid(i, k, place);
+        appendNearbyCentres(i, k, place);
+        if (byPlaces) moveInGrid(i, k, place);
         lists_.updatePartners(i);
         prefetchCandidates(i);  // the new partners' records, which the prediction that follows reads
         return false;           // the trajectory (up to images) is unchanged: partners' predictions stay valid
@@ -290,6 +294,10 @@ private:
             inverseUnit_[a] = (1 << filterBits_) / grid_.width(a);
         }
         filterLimit2_ = float(cutoff * cutoff * (1 + 1e-5));
+        cubeLimit2_ = 0;
+        const double unit = grid_.width(0) / (1 << filterBits_);
+        if (filterBits_ && grid_.width(1) == grid_.width(0) && grid_.width(2) == grid_.width(0))
+            cubeLimit2_ = std::int32_t(std::min(std::floor(cutoff * cutoff * (1 + 1e-5) / (unit * unit)), 1e9));
         windowMargin_ = 1e-9 * L.x();
         cellMargin_ = 1e-9 * std::max({L.x(), L.y(), L.z()});
     }
@@ -369,60 +377,98 @@ private:
         }
     }
 
+    /// Along one axis, what the cells below, at and above i's (index 0, 1, 2) bring to a rebuild's scan.
+    struct AxisAround {
+        std::ptrdiff_t words[3];  ///< the cell's index along the axis times the grid's step along it, in words
+        /// Its part of the cell's record: along the axis its offset in units of places less i's place, and its
+        /// part of the image code (the records of a cell's three axes add up to the cell's).
+        CellPlaces::Cell part[3];
+        /// The squared distance along the axis from i's centre to the cell, less the margin every centre may
+        /// stray from its cell (see noteStraying); 0 for i's own cell, and for all if centres strayed further.
+        double gap2[3];
+    };
+    /// The parts along axis a of the cells around i's (cell coordinates k; i's centre ci, whose place is own).
+    AxisAround axisAround(int a, const int k[3], const Vec3& ci, std::uint32_t own) const {
+        AxisAround around;
+        const double w = grid_.width(a);
+        const double below = std::max(0.0, ci[a] - k[a] * w - 2 * cellMargin_);
+        const double above = std::max(0.0, (k[a] + 1) * w - ci[a] - 2 * cellMargin_);
+        around.gap2[0] = straying_ ? 0.0 : below * below;
+        around.gap2[1] = 0.0;
+        around.gap2[2] = straying_ ? 0.0 : above * above;
+        const int side = 1 << filterBits_;
+        const int mine = int(own >> ((2 - a) * filterBits_) & std::uint32_t(side - 1));
+        const int step[3] = {1, grid_.cells(0), grid_.cells(0) * grid_.cells(1)};
+        const std::ptrdiff_t stride = grid_.block(1) - grid_.block(0);
+#pragma GCC unroll 3
+        for (int d = 0; d < 3; ++d) {
+            int x = k[a] + d - 1, n = 0;
+            CellGrid::wrapIndex(x, n, grid_.cells(a));
+            around.words[d] = std::ptrdiff_t(x) * step[a] * stride;
+            around.part[d] = {0, 0, 0, ImageCode::term(a, n)};
+            (a == 0 ? around.part[d].x : a == 1 ? around.part[d].y : around.part[d].z) = (d - 1) * side - mine;
+        }
+        return around;
+    }
+
+    /// Two cells' records added field by field: in one SSE2 addition where there is one (GCC makes four of the
+    /// plain sum).
+    static CellPlaces::Cell add(const CellPlaces::Cell& a, const CellPlaces::Cell& b) {
+#ifdef __SSE2__
+        CellPlaces::Cell sum;
+        _mm_store_si128(reinterpret_cast<__m128i*>(&sum),
+                        _mm_add_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(&a)),
+                                      _mm_load_si128(reinterpret_cast<const __m128i*>(&b))));
+        return sum;
+#else
+        return {a.x + b.x, a.y + b.y, a.z + b.z, a.image + b.image};
+#endif
+    }
+
+    /// The first pass of a rebuild's scan: the blocks of the 27 cells around i's (cell coordinates k) that are
+    /// not wholly beyond the cutoff from i's centre (~7 of 26 are, on average: their centres could not be
+    /// listed anyway), each asked for, with what passPlacesAvx2 needs of it; returns how many. The cells are
+    /// taken in the order of CellGrid::forEachRowAround, then x, and without a branch: each is written, and
+    /// counted if within reach (a branch per cell was 16 mispredicted per rebuild). A block asked for and not
+    /// counted costs a prefetch. Per-axis parts are found once and summed per row and cell, a cell's offsets
+    /// and image code in one 16-byte record: with the rest of the scan's set-up ~900 instructions per rebuild,
+    /// against ~1 600 for a loop over axes and cells writing each field of a cell to an array of its own.
+    int cellsWithinReach(std::uint32_t i, const int k[3], std::uint32_t own, const std::uint32_t* blocks[27],
+                         CellPlaces& places) const {
+        const Vec3& ci = centre_[i].r;
+        const AxisAround x = axisAround(0, k, ci, own), y = axisAround(1, k, ci, own), z = axisAround(2, k, ci, own);
+        const double reach2 = cutoff2_ * (1 + 1e-9);
+        const std::uint32_t* first = grid_.block(0);
+        int cells = 0;
+        for (int dz = 0; dz < 3; ++dz)
+            for (int dy = 0; dy < 3; ++dy) {
+                const std::uint32_t* row = first + (y.words[dy] + z.words[dz]);
+                const double gyz = z.gap2[dz] + y.gap2[dy];
+                const CellPlaces::Cell inRow = add(y.part[dy], z.part[dz]);
+#pragma GCC unroll 3
+                for (int dx = 0; dx < 3; ++dx) {
+                    blocks[cells] = row + x.words[dx];
+                    __builtin_prefetch(blocks[cells]);
+                    places.cell[cells] = add(inRow, x.part[dx]);
+                    cells += !(gyz + x.gap2[dx] > reach2);
+                }
+            }
+        return cells;
+    }
+
     /// A rebuild's scan: i's list gets every centre within the cutoff, in forEachNearbyCentre's order. Without
     /// a sliding boundary it goes in three passes: the blocks of the cells within reach are asked for
     /// (prefetched), then their ids are read, each centre asked for as its id is read, then the distances are
     /// compared. In one pass the processor discarded the loads it had started for the next centres at each
     /// unpredictable comparison, and for the next cells at each cell's end; the one pass with AVX-512's
     /// comparisons of 8 centres at a time is no exception (0.87-0.89 of these three passes per collision).
-    void appendNearbyCentres(std::uint32_t i, const int k[3]) {
+    /// k: the coordinates of i's cell; own: the place of i's centre in it (placeOf).
+    void appendNearbyCentres(std::uint32_t i, const int k[3], std::uint32_t own) {
         if (sliding_) return forEachNearbyCentre(i, AppendWithinCutoff{*this, i});
         const std::uint32_t* blocks[27];
-        std::uint8_t images[27];
-        int cells = 0;
-        // Of the 26 cells around i's, those wholly beyond the cutoff from i's centre are left out (~7 of 26 on
-        // average): their centres could not be listed anyway. gap2[a][s] is the squared distance along axis
-        // a from i's centre to the cell on side s (0: below, 1: above), less the margin every centre may stray
-        // from its cell (see noteStraying); 0 if centres have strayed further (straying_).
-        double gap2[3][2];
+        CellPlaces places;  // for passPlacesAvx2; its image codes serve the scalar passes too
+        const int cells = cellsWithinReach(i, k, own, blocks, places);
         const Vec3& ci = centre_[i].r;
-        for (int a = 0; a < 3; ++a) {
-            const double w = grid_.width(a);
-            const double below = std::max(0.0, ci[a] - k[a] * w - 2 * cellMargin_);
-            const double above = std::max(0.0, (k[a] + 1) * w - ci[a] - 2 * cellMargin_);
-            gap2[a][0] = straying_ ? 0.0 : below * below;
-            gap2[a][1] = straying_ ? 0.0 : above * above;
-        }
-        const double reach2 = cutoff2_ * (1 + 1e-9);
-        // Per axis, the 3 cells' indices (wrapped), their part of the image code and of the gap. The 27 cells
-        // are then taken without a branch: each is written, and counted if within reach (a branch per cell
-        // was 16 mispredicted per rebuild). A block asked for and not counted costs a prefetch.
-        int index[3][3], code[3][3];
-        double gap[3][3];
-        CellPlaces places;  // for passPlacesAvx2
-        const std::uint32_t own = placeOf(ci, k);
-        const int side = 1 << filterBits_;
-        for (int a = 0; a < 3; ++a)
-            for (int d = -1; d <= 1; ++d) {
-                int x = k[a] + d, n = 0;
-                CellGrid::wrapIndex(x, n, grid_.cells(a));
-                index[a][d + 1] = x;
-                code[a][d + 1] = ImageCode::term(a, n);
-                places.axis[a][d + 1] = d * side - int(own >> ((2 - a) * filterBits_) & std::uint32_t(side - 1));
-                gap[a][d + 1] = d ? gap2[a][d > 0] : 0.0;
-            }
-        for (int dz = 0; dz < 3; ++dz)  // the order of CellGrid::forEachRowAround, then x
-            for (int dy = 0; dy < 3; ++dy) {
-                const double gyz = gap[2][dz] + gap[1][dy];
-                for (int dx = 0; dx < 3; ++dx) {
-                    blocks[cells] = grid_.block(std::size_t(grid_.index(index[0][dx], index[1][dy], index[2][dz])));
-                    images[cells] = std::uint8_t(code[0][dx] + code[1][dy] + code[2][dz]);
-                    places.offset[0][cells] = places.axis[0][dx], places.offset[1][cells] = places.axis[1][dy];
-                    places.offset[2][cells] = places.axis[2][dz], places.image[cells] = images[cells];
-                    __builtin_prefetch(blocks[cells]);
-                    cells += !(gyz + gap[0][dx] > reach2);
-                }
-            }
         const Centre* centres = centre_.data();
         std::uint32_t ends[27];
         // Scratch for 27 full cells (and a vector's tail), so the passes below write through plain pointers (a
@@ -434,7 +480,7 @@ private:
 #ifdef RICOCHET_AVX2
         if (scansByPlaces()) {
             const neighbour_list::PlaceFilter filter{
-                filterBits_, {unit_[0], unit_[1], unit_[2]}, filterLimit2_, grid_.tagBits()};
+                filterBits_, {unit_[0], unit_[1], unit_[2]}, filterLimit2_, grid_.tagBits(), cubeLimit2_};
             const std::uint32_t passed = neighbour_list::passPlacesAvx2(blocks, places, cells, filter, entries);
             return lists_.assign(i, kept_.data(), keepWithinCutoffAvx2(i, entries, passed));
         }
@@ -445,7 +491,7 @@ private:
             for (std::uint32_t s = 1, end = block[0] + 1; s < end; ++s) {
                 const std::uint32_t j = grid_.idOf(block[s]);
                 __builtin_prefetch(centres + j);
-                entries[found++] = Candidates::pack(j, images[c]);
+                entries[found++] = Candidates::pack(j, std::uint8_t(places.cell[c].image));
             }
             ends[c] = found;
         }
@@ -457,7 +503,8 @@ private:
         std::uint32_t* kept = kept_.data();
         std::uint32_t listed = 0;
         for (std::uint32_t c = 0, s = 0; c < std::uint32_t(cells); ++c) {
-            const int nx = ImageCode::nx(images[c]), ny = ImageCode::ny(images[c]), nz = ImageCode::nz(images[c]);
+            const std::uint8_t image = std::uint8_t(places.cell[c].image);
+            const int nx = ImageCode::nx(image), ny = ImageCode::ny(image), nz = ImageCode::nz(image);
             for (; s < ends[c]; ++s) {
                 const std::uint32_t j = Candidates::idOf(entries[s]);
                 kept[listed] = entries[s];  // written either way, counted if within the cutoff
@@ -575,14 +622,14 @@ private:
     bool scansByPlaces() const { return filterBits_ && !straying_; }
 
     /// The place of centre c in its cell: per axis, the floor of its position in the cell in units of
-    /// width / 2^filterBits_, packed x, y, z from the top (0 without places).
+    /// width / 2^filterBits_, clamped to [0, 2^filterBits_ - 1], packed x, y, z from the top (0 without places).
     std::uint32_t placeOf(const Vec3& c, const int k[3]) const {
         if (!filterBits_) return 0;
-        const double top = double((1 << filterBits_) - 1);
+        const int top = (1 << filterBits_) - 1;
         std::uint32_t place = 0;
         for (int a = 0; a < 3; ++a) {
-            const double units = std::floor((c[a] - k[a] * grid_.width(a)) * inverseUnit_[a]);
-            place = (place << filterBits_) | std::uint32_t(std::clamp(units, 0.0, top));
+            const double units = (c[a] - k[a] * grid_.width(a)) * inverseUnit_[a];
+            place = (place << filterBits_) | std::uint32_t(CellGrid::floorWithin(units, top));
         }
         return place;
     }
@@ -599,8 +646,9 @@ private:
         grid_.coordsOfPosition(r, k);
         noteStraying(i, k);
     }
-    void moveInGrid(std::uint32_t i, const int k[3]) {
-        grid_.move(i, std::uint32_t(grid_.index(k[0], k[1], k[2])), placeOf(centre_[i].r, k));
+    /// The grid learns i's cell (coordinates k) and place (placeOf its centre).
+    void moveInGrid(std::uint32_t i, const int k[3], std::uint32_t place) {
+        grid_.move(i, std::uint32_t(grid_.index(k[0], k[1], k[2])), place);
     }
     /// Saved centres are positions of particles inside the box (wrapped): one outside it is an edit gone wrong.
     void refuseOutsideTheBox(std::uint32_t i) const {
@@ -649,12 +697,13 @@ private:
     /// otherwise).
     SimdLevel simdLevel_;
     double cutoff2_ = 0, exitRadius2_ = 0, windowMargin_ = 0, cellMargin_ = 0;
-    /// Places (passPlacesAvx2): bits per axis (0: none), the unit along each axis, and the squared cutoff a hair
-    /// larger, in floats.
+    /// Places (passPlacesAvx2): bits per axis (0: none), the unit along each axis, the squared cutoff a hair
+    /// larger, in floats, and with cubic cells in squared units (PlaceFilter::cubeLimit2).
     int filterBits_ = 0;
     float unit_[3] = {1, 1, 1};
     double inverseUnit_[3] = {1, 1, 1};
     float filterLimit2_ = 0;
+    std::int32_t cubeLimit2_ = 0;
     bool straying_ = false;  ///< a centre lies farther than cellMargin_ outside its cell (see noteStraying)
     bool sliding_ = false;
     // Per particle (saved): the centre of its bounding sphere, the sequence number of its last rebuild, and

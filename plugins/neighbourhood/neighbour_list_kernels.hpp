@@ -11,20 +11,25 @@
 
 namespace ricochet::neighbour_list {
 
-/// What passPlacesAvx2 needs of the cells a rebuild scans: per axis, each cell's offset in units of its
-/// places less i's place (axis: for the three cells below, at and above i's), and its image code.
+/// What passPlacesAvx2 needs of the cells a rebuild scans: per cell, its offset along each axis in units of
+/// places less i's place, and its image code (one 16-byte record, written at once).
 struct CellPlaces {
-    int axis[3][3];
-    std::int32_t offset[3][27], image[27];
+    struct alignas(16) Cell {
+        std::int32_t x, y, z, image;
+    };
+    Cell cell[27];
 };
 
 /// The places of the grid's words: bits per axis, the unit along each axis, the squared cutoff a hair larger
-/// (all in floats), and where the id starts in a word.
+/// (all in floats), and where the id starts in a word. Where the unit is the same along all three axes,
+/// cubeLimit2 is the squared cutoff a hair larger in squared units, rounded down (0 otherwise): the least
+/// distances are then compared as whole numbers.
 struct PlaceFilter {
     int bits;
     float unit[3];
     float limit2;
     int tagBits;
+    std::int32_t cubeLimit2;
 };
 
 /// The centres a scan compares with particle i's: x y z and a fourth double each, from `base`; i's centre
