@@ -431,10 +431,8 @@ private:
         double transient = 0;
         for (std::size_t b = 0; b < w.ratio.start; ++b) transient += stats_.blockSums()[b][kCollisions];
         results.scalar(section, "ratio_transient_collisions", transient);
-        const Stationarity& t = w.translational;
         // Without shear: T_tr falls over the window or from a start-up into it (Thermo's rule).
-        const bool falling = (t.drifting && t.drift < 0) || (t.transient && t.transientShift > 0);
-        const bool cooling = sys_.dynamics->shearRate() == 0 && falling;
+        const bool cooling = sys_.dynamics->shearRate() == 0 && w.translational.falls();
         results.scalar(section, "temperatures_cooling", cooling ? 1 : 0);
         if (!w.steady) results.text(section, "warning", "temperature ratio: no steady state: " + w.reason);
         else if (cooling) {

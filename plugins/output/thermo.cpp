@@ -164,8 +164,7 @@ private:
         if (sys_.dynamics->shearRate() != 0 || w.judgement.each.empty()) return false;
         const auto totals = flow_.averages(flow_.blocks().totals());
         if (!(totals.dissipationRate > 0)) return false;
-        const Stationarity& t = w.judgement.each[0];
-        return (t.drifting && t.drift < 0) || (t.transient && t.transientShift > 0);
+        return w.judgement.each[0].falls();
     }
 
     /// Haff's law T(t) = T0 / (1 + (t - t_s)/t0)^2 fitted to the blocks as 1/sqrt(T) linear in t, and the

@@ -104,10 +104,7 @@ bool describesEnd(const std::string& key) {
 }
 
 /// The series the outputs judge for stationarity, which the production's piece means are judged on too.
-const std::vector<std::string>& judgedKeys() {
-    static const std::vector<std::string> keys{"temperature", "pressure"};
-    return keys;
-}
+constexpr const char* kJudgedKeys[] = {"temperature", "pressure"};
 
 /// Whether the means of the production's pieces form a steady series (the shared judgement, each piece one
 /// block): no start-up over the first pieces, no drift across them. A piece judges its own blocks, but a
@@ -115,7 +112,7 @@ const std::vector<std::string>& judgedKeys() {
 std::string acrossPieces(const std::vector<FlatJson>& pieces) {
     std::vector<std::vector<double>> series;
     std::vector<std::string> names;
-    for (const auto& key : judgedKeys()) {
+    for (const char* key : kJudgedKeys) {
         std::vector<double> values;
         for (const auto& p : pieces) {
             const double* v = p.number(key);

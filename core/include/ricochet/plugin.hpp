@@ -6,13 +6,13 @@
 
 #include <cmath>
 #include <cstddef>
-#ifdef __SSE2__
-#include <emmintrin.h>
-#endif
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
+#ifdef __SSE2__
+#include <emmintrin.h>  // Boundary::nearestInt
+#endif
 
 namespace ricochet {
 

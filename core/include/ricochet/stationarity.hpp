@@ -46,6 +46,8 @@ struct Stationarity {
     bool drifting = false;        ///< that change exceeds z errors and the tolerance
     /// Steady over the window; `includesTransient`: the average also covers blocks before it.
     bool steady(bool includesTransient) const { return judged && !drifting && !(includesTransient && transient); }
+    /// The series falls: it drifts downwards, or starts above the rest (a cooling temperature).
+    bool falls() const { return (drifting && drift < 0) || (transient && transientShift > 0); }
 };
 
 Stationarity judgeStationarity(const std::vector<double>& series, const StationarityOptions& options = {});
