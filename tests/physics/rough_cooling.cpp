@@ -107,10 +107,7 @@ BOOST_AUTO_TEST_CASE(sheared_rough_spheres_have_a_symmetric_stress) {
     addPluginSpec(*sys, "Interaction", "RoughHardSphere:alpha=0.9,beta=0.5");
     sys->pendingEvents.clear();
     test::runAndExport(*sys, test::collisions(400000));
-    Scheduler scheduler(*sys);
-    scheduler.run(test::collisions(1500000));
-    Results r;
-    scheduler.report(r);
+    const Results r = test::runAndReport(*sys, test::collisions(1500000));
     const Results::Entry* P = nullptr;
     double stress = NAN, dissipation = NAN, error = NAN, steady = NAN;
     for (const auto& e : r.entries()) {

@@ -29,10 +29,7 @@ ShearResult runShear(double density, double alpha, double shearRate, std::uint64
         warmup.run(test::collisions(equilibrate));
         warmup.exportEvents();
     }
-    Scheduler scheduler(*sys);
-    scheduler.run(test::collisions(production));
-    Results r;
-    scheduler.report(r);
+    const Results r = test::runAndReport(*sys, test::collisions(production));
     auto value = [&](const char* key) { return r.find(key)->values[0]; };
     auto error = [&](const char* key) { return r.find(key)->errors.empty() ? NAN : r.find(key)->errors[0]; };
     BOOST_TEST(test::minimumGap(*sys) > -1e-9);

@@ -41,10 +41,7 @@ Results run(int cells, double density, double temperature, double rate, std::uin
                   "Andersen:temperature=" + std::to_string(temperature) + ",rate=" + std::to_string(rate));
     sys->pendingEvents.clear();
     test::runAndExport(*sys, test::collisions(equilibrate));
-    Scheduler scheduler(*sys);
-    scheduler.run(test::collisions(collisions));
-    Results r;
-    scheduler.report(r);
+    const Results r = test::runAndReport(*sys, test::collisions(collisions));
     return r;
 }
 

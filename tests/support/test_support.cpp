@@ -81,6 +81,14 @@ void runAndExport(System& system, const StopCondition& stop) {
     scheduler.exportEvents();
 }
 
+Results runAndReport(System& system, const StopCondition& stop) {
+    Scheduler scheduler(system);
+    scheduler.run(stop);
+    Results results;
+    scheduler.report(results);
+    return results;
+}
+
 StopCondition collisions(std::uint64_t n) {
     StopCondition stop;
     stop.collisions = n;

@@ -3,6 +3,7 @@
 #include "ricochet/generate/lattice.hpp"
 #include "ricochet/internal/scheduler.hpp"
 #include "ricochet/internal/state_file.hpp"
+#include "ricochet/results.hpp"
 #include "ricochet/system.hpp"
 
 #include <cstdlib>
@@ -30,6 +31,8 @@ void writeFile(const std::string& path, const std::string& bytes);
 std::string firstDifference(const std::string& a, const std::string& b);
 /// Runs a scheduler on `system` until `stop`, then writes its pending events back (ready to save).
 void runAndExport(System& system, const StopCondition& stop);
+/// Runs a scheduler on `system` until `stop` and returns what its outputs report.
+Results runAndReport(System& system, const StopCondition& stop);
 /// Collisions-only stop condition.
 StopCondition collisions(std::uint64_t n);
 

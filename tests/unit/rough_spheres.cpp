@@ -221,10 +221,7 @@ BOOST_AUTO_TEST_CASE(energy_is_shared_equally_when_it_is_conserved) {
     makeRough(*sys, 1, 1, 0.4, std::vector<Vec3>(sys->size(), Vec3::Zero()));
     addPluginSpec(*sys, "Output", "Rotation");
     test::runAndExport(*sys, test::collisions(5000));  // a few collisions per particle: equipartition
-    Scheduler scheduler(*sys);
-    scheduler.run(test::collisions(50000));
-    Results r;
-    scheduler.report(r);
+    const Results r = test::runAndReport(*sys, test::collisions(50000));
     const double ratio = value(r, "Rotation", "temperature_ratio");
     BOOST_TEST_MESSAGE("T_rot / T_tr = " << ratio << " +- " << r.find("temperature_ratio")->errors.at(0));
     BOOST_TEST(value(r, "Rotation", "temperature_ratio_theory") == 1.0, boost::test_tools::tolerance(1e-12));
@@ -296,10 +293,7 @@ Results cooling(bool spinsAtRest, std::uint64_t collisions) {
     }
     makeRough(*sys, 0.9, 0, 0.4, omega);
     addPluginSpec(*sys, "Output", "Rotation:block_collisions=500");
-    Scheduler scheduler(*sys);
-    scheduler.run(test::collisions(collisions));
-    Results r;
-    scheduler.report(r);
+    const Results r = test::runAndReport(*sys, test::collisions(collisions));
     return r;
 }
 

@@ -223,10 +223,7 @@ BOOST_AUTO_TEST_CASE(close_steps_get_narrower_shells) {
     makeWell(*sys, "1.5:1 1.44:0.5");
     addPluginSpec(*sys, "Output", "Wells");
     sys->pendingEvents.clear();
-    Scheduler scheduler(*sys);
-    scheduler.run(test::collisions(20000));
-    Results r;
-    scheduler.report(r);
+    const Results r = test::runAndReport(*sys, test::collisions(20000));
     BOOST_TEST(value(r, "Wells", "shell_width") == 0.015, boost::test_tools::tolerance(1e-12));
     BOOST_TEST(has(r, "Wells", "configurational_temperature_1"));
     BOOST_TEST(has(r, "Wells", "configurational_temperature_2"));
@@ -243,10 +240,7 @@ BOOST_AUTO_TEST_CASE(sheared_wells_say_so) {
     makeWell(*sys, "1.5:1");
     addPluginSpec(*sys, "Output", "Wells");
     sys->pendingEvents.clear();
-    Scheduler scheduler(*sys);
-    scheduler.run(test::collisions(20000));
-    Results r;
-    scheduler.report(r);
+    const Results r = test::runAndReport(*sys, test::collisions(20000));
     BOOST_TEST(value(r, "Wells", "configurational_samples") > 10);
     BOOST_TEST(test::contains(r.toXml(), "sheared: the pair distribution is not that of equilibrium"));
 }
